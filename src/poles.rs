@@ -1,0 +1,132 @@
+//! Poles and zeros of each closed-loop suspension (the paper's Figs. 4–6).
+//!
+//! Poles are the eigenvalues of the closed-loop matrix, each with its damping ratio and natural
+//! frequency. Zeros are the invariant zeros of the map from road displacement zr to travel, body
+//! acceleration and body displacement, computed on the realisation itself (see [`crate::lti::siso_zeros`]).
+//!
+//! Cancellations: we report the zeros of the realisation as they are, including those that cancel a
+//! pole (a non-minimal state gives a zero on top of its pole). Each zero that lies within
+//! [`CANCEL_TOL`] (relative) of a pole is marked `cancels_pole`, and the map draws it as such; the
+//! poles list is never pruned, because an unobservable unstable mode is still unstable.
+
+use nalgebra::{Complex, DVector};
+use serde::Serialize;
+
+use crate::closed_loop::{ClosedLoop, Output};
+use crate::error::Result;
+use crate::lti::{damping, eigenvalues, siso_zeros};
+
+/// Relative distance below which a zero is said to cancel a pole.
+pub const CANCEL_TOL: f64 = 1e-6;
+
+/// A pole with its modal data.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Pole {
+    pub re: f64,
+    pub im: f64,
+    /// ζ = −Re/|p| (1 for a real stable pole, negative when unstable).
+    pub damping_ratio: f64,
+    /// ωn = |p|, rad/s.
+    pub natural_frequency: f64,
+}
+
+/// A zero, and whether it sits on a pole.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Zero {
+    pub re: f64,
+    pub im: f64,
+    pub cancels_pole: bool,
+}
+
+/// The stability of a closed loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stability {
+    /// All poles have Re < 0.
+    Stable,
+    /// No pole has Re > 0, but some lie on the imaginary axis (within rounding), e.g. a free integrator.
+    Marginal,
+    /// A pole has Re > 0.
+    Unstable,
+}
+
+/// Poles and zeros of one suspension.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PoleZero {
+    pub poles: Vec<Pole>,
+    /// Zeros from zr to each of the paper's three outputs, in [`Output::PAPER`] order; `None` when the
+    /// transfer function is identically zero.
+    pub zeros: Vec<(Output, Option<Vec<Zero>>)>,
+    pub stability: Stability,
+    /// The pole with the smallest damping ratio.
+    pub least_damped: Option<Pole>,
+}
+
+impl PoleZero {
+    /// Zeros for one output (empty if the transfer function is zero).
+    pub fn zeros_of(&self, o: Output) -> &[Zero] {
+        self.zeros
+            .iter()
+            .find(|(k, _)| *k == o)
+            .and_then(|(_, z)| z.as_deref())
+            .unwrap_or(&[])
+    }
+}
+
+/// The pole/zero data of a closed loop.
+pub fn analyse(cl: &ClosedLoop) -> Result<PoleZero> {
+    let ev = eigenvalues(&cl.a)?;
+    let scale = ev.iter().map(|p| p.norm()).fold(1.0, f64::max);
+    let poles: Vec<Pole> = ev
+        .iter()
+        .map(|p| {
+            let (z, w) = damping(*p);
+            Pole {
+                re: p.re,
+                im: p.im,
+                damping_ratio: z,
+                natural_frequency: w,
+            }
+        })
+        .collect();
+    // A pole within rounding of the axis counts as on it.
+    let axis_tol = 1e-9 * scale;
+    let stability = if poles.iter().any(|p| p.re > axis_tol) {
+        Stability::Unstable
+    } else if poles.iter().any(|p| p.re >= -axis_tol) {
+        Stability::Marginal
+    } else {
+        Stability::Stable
+    };
+    let least_damped = poles
+        .iter()
+        .filter(|p| p.natural_frequency > axis_tol)
+        .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
+        .copied();
+
+    // zr → y with x~ = z − b_rate·zr:  x~' = A x~ + (A b_rate + b_disp) zr,  y = C x~ + (C b_rate + d) zr.
+    let b = &cl.a * &cl.b_rate + &cl.b_disp;
+    let mut zeros = Vec::new();
+    for o in Output::PAPER {
+        let c: DVector<f64> = cl.c.row(o.index()).transpose();
+        let cb = c.dot(&cl.b_rate);
+        let d = cb + cl.d_disp[o.index()];
+        let d_scale = c.abs().dot(&cl.b_rate.abs()) + cl.d_disp[o.index()].abs();
+        let z = siso_zeros(&cl.a, &b, &c, d, d_scale)?.map(|zs| {
+            zs.into_iter()
+                .map(|z: Complex<f64>| Zero {
+                    re: z.re,
+                    im: z.im,
+                    cancels_pole: ev.iter().any(|p| (p - z).norm() <= CANCEL_TOL * scale),
+                })
+                .collect()
+        });
+        zeros.push((o, z));
+    }
+    Ok(PoleZero {
+        poles,
+        zeros,
+        stability,
+        least_damped,
+    })
+}

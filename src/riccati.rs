@@ -1,0 +1,263 @@
+//! The continuous algebraic Riccati equation AᵀP + PA − PBR⁻¹BᵀP + Q = 0, solved in the crate on
+//! nalgebra (no LAPACK, so it runs in wasm as it does natively).
+//!
+//! Method: the matrix sign function of the Hamiltonian [[A, −G], [−Q, −Aᵀ]] (G = BR⁻¹Bᵀ) by Newton's
+//! iteration with determinant scaling gives a first stabilising P; Newton–Kleinman steps in correction
+//! form (ΔP from a Lyapunov equation in the closed loop, driven by the current residual) then refine it
+//! to working precision. The answer is accepted only if the closed loop is stable and the residual is
+//! small relative to the size of the terms that make it up.
+
+use nalgebra::{Complex, DMatrix};
+
+use crate::error::{Error, Result};
+use crate::lti::eigenvalues;
+
+/// Relative residual below which a solution is accepted.
+const ACCEPT_RESIDUAL: f64 = 1e-9;
+
+/// The solution of a CARE.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CareSolution {
+    /// The stabilising solution P (symmetric, positive semi-definite).
+    pub p: DMatrix<f64>,
+    /// The optimal gain K = R⁻¹BᵀP.
+    pub k: DMatrix<f64>,
+    /// ‖AᵀP + PA − PGP + Q‖₁ divided by ‖AᵀP‖₁ + ‖PA‖₁ + ‖PGP‖₁ + ‖Q‖₁.
+    pub relative_residual: f64,
+    /// Sign-function iterations used.
+    pub sign_iterations: usize,
+    /// Newton–Kleinman refinement steps used.
+    pub newton_steps: usize,
+}
+
+fn norm1(m: &DMatrix<f64>) -> f64 {
+    m.column_iter()
+        .map(|c| c.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+fn all_finite(m: &DMatrix<f64>) -> bool {
+    m.iter().all(|v| v.is_finite())
+}
+
+/// Checks stabilisability of (A, B) by the PBH test on every eigenvalue with Re λ ≥ 0.
+pub fn check_stabilisable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<()> {
+    let n = a.nrows();
+    let scale = norm1(a).max(norm1(b)).max(f64::MIN_POSITIVE);
+    for lambda in eigenvalues(a)? {
+        if lambda.re < -1e-12 * scale {
+            continue;
+        }
+        let mut m = DMatrix::<Complex<f64>>::zeros(n, n + b.ncols());
+        for i in 0..n {
+            for j in 0..n {
+                m[(i, j)] = Complex::new(a[(i, j)], 0.0);
+            }
+            m[(i, i)] -= lambda;
+            for j in 0..b.ncols() {
+                m[(i, n + j)] = Complex::new(b[(i, j)], 0.0);
+            }
+        }
+        let sv = m.singular_values();
+        let smallest = sv.iter().cloned().fold(f64::INFINITY, f64::min);
+        if smallest <= 1e-10 * scale {
+            return Err(Error::NotStabilisable {
+                re: lambda.re,
+                im: lambda.im,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The residual AᵀP + PA − PGP + Q and the size of its terms.
+fn residual(
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    p: &DMatrix<f64>,
+) -> (DMatrix<f64>, f64) {
+    let atp = a.transpose() * p;
+    let pa = p * a;
+    let pgp = p * g * p;
+    let scale = norm1(&atp) + norm1(&pa) + norm1(&pgp) + norm1(q);
+    let mut r = &atp + &pa - &pgp + q;
+    r = (&r + r.transpose()) * 0.5;
+    (r, scale)
+}
+
+/// Solves Fᵀ X + X F = −W for symmetric W by the Kronecker form (n ≤ a handful of states).
+pub fn lyapunov(f: &DMatrix<f64>, w: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    let n = f.nrows();
+    let mut big = DMatrix::<f64>::zeros(n * n, n * n);
+    // vec(FᵀX + XF) = (I ⊗ Fᵀ + Fᵀ ⊗ I) vec(X), column-major vec.
+    for j in 0..n {
+        for i in 0..n {
+            let row = j * n + i;
+            for k in 0..n {
+                // (FᵀX)_{ij} = Σ_k F_{ki} X_{kj}
+                big[(row, j * n + k)] += f[(k, i)];
+                // (XF)_{ij} = Σ_k X_{ik} F_{kj}
+                big[(row, k * n + i)] += f[(k, j)];
+            }
+        }
+    }
+    let rhs = nalgebra::DVector::from_iterator(n * n, w.iter().map(|v| -v));
+    let lu = big.clone().full_piv_lu();
+    let mut x = lu.solve(&rhs).ok_or_else(|| Error::Numerical {
+        what: "Lyapunov equation".into(),
+        reason: "the closed loop has eigenvalues λi + λj = 0".into(),
+    })?;
+    // One step of iterative refinement.
+    let r = &rhs - &big * &x;
+    if let Some(dx) = lu.solve(&r) {
+        x += dx;
+    }
+    let x = DMatrix::from_column_slice(n, n, x.as_slice());
+    let x = (&x + x.transpose()) * 0.5;
+    if !all_finite(&x) {
+        return Err(Error::Numerical {
+            what: "Lyapunov equation".into(),
+            reason: "non-finite solution".into(),
+        });
+    }
+    Ok(x)
+}
+
+/// The matrix sign function by scaled Newton iteration. Returns the sign and the iteration count.
+fn sign_function(h: &DMatrix<f64>) -> Result<(DMatrix<f64>, usize)> {
+    let n2 = h.nrows();
+    let mut z = h.clone();
+    const MAX_IT: usize = 100;
+    for it in 1..=MAX_IT {
+        let lu = z.clone().lu();
+        let det = lu.determinant();
+        let zinv = lu.try_inverse().ok_or_else(|| Error::NoStabilisingSolution {
+            reason: "the Hamiltonian is singular (an eigenvalue at 0)".into(),
+        })?;
+        let c = if det.is_finite() && det != 0.0 {
+            det.abs().powf(1.0 / n2 as f64)
+        } else {
+            1.0
+        };
+        let next = (&z / c + &zinv * c) * 0.5;
+        if !all_finite(&next) {
+            return Err(Error::NoStabilisingSolution {
+                reason: "the sign iteration diverged".into(),
+            });
+        }
+        let change = norm1(&(&next - &z));
+        let size = norm1(&next);
+        z = next;
+        if change <= 1e-13 * size {
+            return Ok((z, it));
+        }
+        // Once close, stop scaling is implicit: c → 1 as Z → sign(H).
+    }
+    Err(Error::NoStabilisingSolution {
+        reason: "the Hamiltonian has eigenvalues on or near the imaginary axis".into(),
+    })
+}
+
+/// Solves the CARE for the stabilising solution. Q must be symmetric positive semi-definite and R
+/// symmetric positive definite (checked by the caller for the diagonal weights of a [`crate::Scenario`]).
+pub fn care(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Result<CareSolution> {
+    let n = a.nrows();
+    for m in [a, b, q, r] {
+        if !all_finite(m) {
+            return Err(Error::Numerical {
+                what: "Riccati equation".into(),
+                reason: "non-finite entries in A, B, Q or R".into(),
+            });
+        }
+    }
+    let r_chol = r.clone().cholesky().ok_or_else(|| Error::NotPositive {
+        field: "lqr.r".into(),
+        value: r[(0, 0)],
+    })?;
+    check_stabilisable(a, b)?;
+    let r_inv_bt = r_chol.solve(&b.transpose());
+    let g = b * &r_inv_bt;
+
+    let mut h = DMatrix::<f64>::zeros(2 * n, 2 * n);
+    h.view_mut((0, 0), (n, n)).copy_from(a);
+    h.view_mut((0, n), (n, n)).copy_from(&(-&g));
+    h.view_mut((n, 0), (n, n)).copy_from(&(-q));
+    h.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
+    let (w, sign_iterations) = sign_function(&h)?;
+
+    // [W12; W22 + I] P = −[W11 + I; W21]
+    let mut lhs = DMatrix::<f64>::zeros(2 * n, n);
+    let mut rhs = DMatrix::<f64>::zeros(2 * n, n);
+    lhs.view_mut((0, 0), (n, n))
+        .copy_from(&w.view((0, n), (n, n)));
+    lhs.view_mut((n, 0), (n, n))
+        .copy_from(&(w.view((n, n), (n, n)) + DMatrix::<f64>::identity(n, n)));
+    rhs.view_mut((0, 0), (n, n))
+        .copy_from(&(-(w.view((0, 0), (n, n)) + DMatrix::<f64>::identity(n, n))));
+    rhs.view_mut((n, 0), (n, n))
+        .copy_from(&(-w.view((n, 0), (n, n))));
+    let svd = lhs.svd(true, true);
+    let mut p = svd.solve(&rhs, 1e-14).map_err(|e| Error::Numerical {
+        what: "Riccati equation".into(),
+        reason: e.to_string(),
+    })?;
+    p = (&p + p.transpose()) * 0.5;
+
+    // Newton–Kleinman refinement in correction form.
+    let mut newton_steps = 0;
+    let (mut res, mut scale) = residual(a, &g, q, &p);
+    let mut rel = norm1(&res) / scale.max(f64::MIN_POSITIVE);
+    for _ in 0..30 {
+        if rel <= 1e-15 {
+            break;
+        }
+        let k = &r_inv_bt * &p;
+        let f = a - b * &k;
+        let dp = match lyapunov(&f, &res) {
+            Ok(dp) => dp,
+            Err(_) => break,
+        };
+        let candidate = &p + &dp;
+        let (cres, cscale) = residual(a, &g, q, &candidate);
+        let crel = norm1(&cres) / cscale.max(f64::MIN_POSITIVE);
+        if !(crel < rel) {
+            break;
+        }
+        newton_steps += 1;
+        p = candidate;
+        res = cres;
+        scale = cscale;
+        rel = crel;
+    }
+    let _ = scale;
+    let k = &r_inv_bt * &p;
+    if !all_finite(&p) || !(rel <= ACCEPT_RESIDUAL) {
+        return Err(Error::NotConverged {
+            what: "Riccati solver".into(),
+            iterations: sign_iterations + newton_steps,
+            residual: rel,
+        });
+    }
+    let closed = a - b * &k;
+    if let Some(bad) = eigenvalues(&closed)?.into_iter().find(|l| l.re >= 0.0) {
+        return Err(Error::NoStabilisingSolution {
+            reason: format!(
+                "the computed gain leaves a closed-loop pole at {:.6} {:+.6}j",
+                bad.re, bad.im
+            ),
+        });
+    }
+    Ok(CareSolution {
+        p,
+        k,
+        relative_residual: rel,
+        sign_iterations,
+        newton_steps,
+    })
+}

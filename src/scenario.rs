@@ -1,0 +1,456 @@
+//! The one configuration type, [`Scenario`], that drives the CLI, the page, the presets, permalinks and the
+//! tests. Its `Default` is the paper's nominal case (Table 1, Table 2, eq. 12–13 and the reference road);
+//! every other default in the project is derived from it.
+//!
+//! The JSON schema is exactly `sprung --config`: every key is optional (a missing key takes the paper's
+//! value), unknown keys are errors, and [`Scenario::from_json`] names the key path of any error.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+
+/// The largest number of time steps one simulation may take.
+pub const MAX_STEPS: usize = 1_000_000;
+
+/// The current version of the config schema. Version 1 is the first one; a missing `version` means 1.
+pub const CONFIG_VERSION: u32 = 1;
+
+/// Quarter-car parameters of Table 1 (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Vehicle {
+    /// ms, kg.
+    pub sprung_mass: f64,
+    /// mus, kg.
+    pub unsprung_mass: f64,
+    /// ks, N/m.
+    pub suspension_stiffness: f64,
+    /// bs, N·s/m.
+    pub suspension_damping: f64,
+    /// kus, N/m.
+    pub tyre_stiffness: f64,
+    /// bus, N·s/m.
+    pub tyre_damping: f64,
+}
+
+impl Default for Vehicle {
+    fn default() -> Self {
+        Vehicle {
+            sprung_mass: 234.0,
+            unsprung_mass: 43.0,
+            suspension_stiffness: 26_000.0,
+            suspension_damping: 1_544.0,
+            tyre_stiffness: 100_000.0,
+            tyre_damping: 0.0,
+        }
+    }
+}
+
+/// LQR weights: Q = diag(q), R = r (eq. 12–13).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LqrConfig {
+    /// The diagonal of Q, one weight per state [x1, x2, x3, x4]; exactly 4 numbers.
+    pub q: Vec<f64>,
+    /// The control weight R.
+    pub r: f64,
+}
+
+impl Default for LqrConfig {
+    fn default() -> Self {
+        LqrConfig {
+            q: vec![1e10, 1e8, 1.0, 1.0],
+            r: 1.0,
+        }
+    }
+}
+
+/// One PID loop, C(s) = Kp + Ki/s + Kd·N·s/(s + N) (Simulink's parallel form). N = 0 is an ideal derivative.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PidLoop {
+    pub enabled: bool,
+    pub kp: f64,
+    pub ki: f64,
+    pub kd: f64,
+    /// Derivative filter coefficient N, rad/s; 0 means an ideal derivative.
+    pub n: f64,
+}
+
+impl Default for PidLoop {
+    fn default() -> Self {
+        PidLoop {
+            enabled: true,
+            kp: 0.0,
+            ki: 0.0,
+            kd: 0.0,
+            n: 100.0,
+        }
+    }
+}
+
+/// The two PID loops of Table 2: one on body displacement zs, one on suspension travel x1.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PidConfig {
+    pub body: PidLoop,
+    pub travel: PidLoop,
+}
+
+impl Default for PidConfig {
+    fn default() -> Self {
+        PidConfig {
+            body: PidLoop {
+                kp: 3.2e5,
+                ki: 5.24e3,
+                kd: 3.8e6,
+                ..PidLoop::default()
+            },
+            travel: PidLoop {
+                kp: 160.0,
+                ki: 1.27e4,
+                kd: 0.0,
+                ..PidLoop::default()
+            },
+        }
+    }
+}
+
+/// The shape of the road disturbance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RoadKind {
+    /// zr = h/2·(1 − cos(2π(t − t0)/T)) for t0 ≤ t ≤ t0 + T, T = length / speed.
+    Bump,
+    /// zr = h for t ≥ t0.
+    Step,
+}
+
+/// The road profile. A step uses only `height` and `start`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Road {
+    pub kind: RoadKind,
+    /// m.
+    pub height: f64,
+    /// Bump length along the road, m. The paper gives none; 5 m is our choice.
+    pub length: f64,
+    /// Vehicle speed, km/h.
+    pub speed_kmh: f64,
+    /// Time the disturbance starts, s.
+    pub start: f64,
+}
+
+impl Default for Road {
+    fn default() -> Self {
+        Road {
+            kind: RoadKind::Bump,
+            height: 0.08,
+            length: 5.0,
+            speed_kmh: 72.0,
+            start: 1.0,
+        }
+    }
+}
+
+/// Band-limited white noise added to the road, as Simulink's block makes it: Gaussian values of variance
+/// `power / sample_time`, each held for `sample_time`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Noise {
+    /// Noise power (the height of the PSD), m²·s.
+    pub power: f64,
+    /// Hold time of each value, s.
+    pub sample_time: f64,
+    /// Seed of the generator; the same seed gives the same sequence on every platform.
+    pub seed: u64,
+}
+
+impl Default for Noise {
+    fn default() -> Self {
+        Noise {
+            power: 1e-5,
+            sample_time: 0.1,
+            seed: 1,
+        }
+    }
+}
+
+/// A complete experiment: vehicle, controllers, road and simulation window.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    /// Schema version ([`CONFIG_VERSION`]).
+    pub version: u32,
+    /// The vehicle the controllers are designed for.
+    pub vehicle: Vehicle,
+    /// The plant's sprung mass is `(1 + e)·vehicle.sprung_mass`; controllers stay designed on the nominal one.
+    pub sprung_mass_error: f64,
+    pub lqr: LqrConfig,
+    pub pid: PidConfig,
+    pub road: Road,
+    pub noise: Option<Noise>,
+    /// Simulated time, s (the window is 0 … duration, both ends sampled).
+    pub duration: f64,
+    /// Time step, s.
+    pub dt: f64,
+    /// Settling band as a fraction of the response's scale (0.02 = 2 %).
+    pub settling_band: f64,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Scenario {
+            version: CONFIG_VERSION,
+            vehicle: Vehicle::default(),
+            sprung_mass_error: 0.0,
+            lqr: LqrConfig::default(),
+            pid: PidConfig::default(),
+            road: Road::default(),
+            noise: None,
+            duration: 5.0,
+            dt: 0.001,
+            settling_band: 0.02,
+        }
+    }
+}
+
+/// The paper's three scenarios.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Preset {
+    /// Section 3.2: the road bump on the nominal vehicle.
+    Nominal,
+    /// Section 3.3: the plant's sprung mass +20 % (about 281 kg), controllers designed for 234 kg.
+    SprungMassPlus20,
+    /// Section 3.4: the bump plus band-limited white noise (power 1e-5, sample time 0.1 s), 5 % band.
+    WhiteNoise,
+}
+
+impl Preset {
+    /// All presets, in the paper's order.
+    pub const ALL: [Preset; 3] = [
+        Preset::Nominal,
+        Preset::SprungMassPlus20,
+        Preset::WhiteNoise,
+    ];
+
+    /// The key used in `paper_tables.json`, the CLI and the page.
+    pub fn key(self) -> &'static str {
+        match self {
+            Preset::Nominal => "nominal",
+            Preset::SprungMassPlus20 => "sprung_mass_plus_20",
+            Preset::WhiteNoise => "white_noise",
+        }
+    }
+
+    /// A human title.
+    pub fn title(self) -> &'static str {
+        match self {
+            Preset::Nominal => "Paper — nominal",
+            Preset::SprungMassPlus20 => "Paper — sprung mass +20 %",
+            Preset::WhiteNoise => "Paper — white noise",
+        }
+    }
+
+    /// The preset named `key`, if any.
+    pub fn from_key(key: &str) -> Option<Preset> {
+        Preset::ALL.into_iter().find(|p| p.key() == key)
+    }
+
+    /// The scenario of this preset, derived from the defaults.
+    pub fn scenario(self) -> Scenario {
+        let base = Scenario::default();
+        match self {
+            Preset::Nominal => base,
+            Preset::SprungMassPlus20 => Scenario {
+                sprung_mass_error: 0.2,
+                ..base
+            },
+            Preset::WhiteNoise => Scenario {
+                noise: Some(Noise::default()),
+                settling_band: 0.05,
+                ..base
+            },
+        }
+    }
+
+    /// The preset whose scenario equals `s`, if any.
+    pub fn matching(s: &Scenario) -> Option<Preset> {
+        Preset::ALL.into_iter().find(|p| &p.scenario() == s)
+    }
+}
+
+fn finite(field: &str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NotFinite {
+            field: field.into(),
+            value,
+        })
+    }
+}
+
+fn positive(field: &str, value: f64) -> Result<f64> {
+    finite(field, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::NotPositive {
+            field: field.into(),
+            value,
+        })
+    }
+}
+
+fn non_negative(field: &str, value: f64) -> Result<f64> {
+    finite(field, value)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::Negative {
+            field: field.into(),
+            value,
+        })
+    }
+}
+
+impl Scenario {
+    /// Reads a config from JSON, fills missing keys with the paper's defaults and validates it.
+    pub fn from_json(text: &str) -> Result<Scenario> {
+        let scenario = Self::from_json_unchecked(text)?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Reads a config from JSON without validating the numbers (types, keys and lengths are still checked).
+    pub fn from_json_unchecked(text: &str) -> Result<Scenario> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let scenario: Scenario =
+            serde_path_to_error::deserialize(&mut de).map_err(|e| Error::Parse {
+                field: path_name(&e.path().to_string()),
+                message: e.inner().to_string(),
+            })?;
+        de.end().map_err(|e| Error::Parse {
+            field: "config".into(),
+            message: e.to_string(),
+        })?;
+        Ok(scenario)
+    }
+
+    /// The config as pretty JSON, every key written out (what "Export config" saves).
+    pub fn to_json_pretty(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The plant's sprung mass, `(1 + sprung_mass_error)·vehicle.sprung_mass`.
+    pub fn plant_vehicle(&self) -> Vehicle {
+        Vehicle {
+            sprung_mass: self.vehicle.sprung_mass * (1.0 + self.sprung_mass_error),
+            ..self.vehicle
+        }
+    }
+
+    /// Number of time steps, `round(duration / dt)`; the window has one more sample than steps.
+    pub fn steps(&self) -> usize {
+        (self.duration / self.dt).round() as usize
+    }
+
+    /// Checks every number; the error names the offending key.
+    pub fn validate(&self) -> Result<()> {
+        if self.version == 0 || self.version > CONFIG_VERSION {
+            return Err(Error::OutOfRange {
+                field: "version".into(),
+                value: self.version as f64,
+                range: format!("between 1 and {CONFIG_VERSION}"),
+            });
+        }
+        let v = &self.vehicle;
+        positive("vehicle.sprung_mass", v.sprung_mass)?;
+        positive("vehicle.unsprung_mass", v.unsprung_mass)?;
+        non_negative("vehicle.suspension_stiffness", v.suspension_stiffness)?;
+        non_negative("vehicle.suspension_damping", v.suspension_damping)?;
+        positive("vehicle.tyre_stiffness", v.tyre_stiffness)?;
+        non_negative("vehicle.tyre_damping", v.tyre_damping)?;
+        let e = finite("sprung_mass_error", self.sprung_mass_error)?;
+        if e <= -1.0 || e > 10.0 {
+            return Err(Error::OutOfRange {
+                field: "sprung_mass_error".into(),
+                value: e,
+                range: "greater than -1 (−100 %) and at most 10 (+1000 %)".into(),
+            });
+        }
+        if self.lqr.q.len() != 4 {
+            return Err(Error::Parse {
+                field: "lqr.q".into(),
+                message: format!(
+                    "needs exactly 4 weights (one per state), got {}",
+                    self.lqr.q.len()
+                ),
+            });
+        }
+        for (i, &q) in self.lqr.q.iter().enumerate() {
+            finite(&format!("lqr.q.{i}"), q)?;
+            if q < 0.0 {
+                return Err(Error::QNotPsd { index: i, value: q });
+            }
+        }
+        positive("lqr.r", self.lqr.r)?;
+        for (name, l) in [("body", &self.pid.body), ("travel", &self.pid.travel)] {
+            finite(&format!("pid.{name}.kp"), l.kp)?;
+            finite(&format!("pid.{name}.ki"), l.ki)?;
+            finite(&format!("pid.{name}.kd"), l.kd)?;
+            non_negative(&format!("pid.{name}.n"), l.n)?;
+        }
+        let r = &self.road;
+        finite("road.height", r.height)?;
+        non_negative("road.start", r.start)?;
+        if r.kind == RoadKind::Bump {
+            positive("road.length", r.length)?;
+            positive("road.speed_kmh", r.speed_kmh)?;
+        } else {
+            finite("road.length", r.length)?;
+            finite("road.speed_kmh", r.speed_kmh)?;
+        }
+        if let Some(n) = &self.noise {
+            non_negative("noise.power", n.power)?;
+            positive("noise.sample_time", n.sample_time)?;
+        }
+        let duration = positive("duration", self.duration)?;
+        let dt = positive("dt", self.dt)?;
+        if dt > duration {
+            return Err(Error::OutOfRange {
+                field: "dt".into(),
+                value: dt,
+                range: format!("at most the duration ({duration} s)"),
+            });
+        }
+        let steps = duration / dt;
+        if steps > MAX_STEPS as f64 {
+            return Err(Error::TooManySteps {
+                duration,
+                dt,
+                steps: steps.round(),
+                max: MAX_STEPS,
+            });
+        }
+        let band = finite("settling_band", self.settling_band)?;
+        if band <= 0.0 || band >= 1.0 {
+            return Err(Error::OutOfRange {
+                field: "settling_band".into(),
+                value: band,
+                range: "between 0 and 1 (exclusive)".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// serde_path_to_error writes `.` for the root and `lqr.q[3]` for elements; we name keys `lqr.q.3`.
+fn path_name(path: &str) -> String {
+    if path.is_empty() || path == "." {
+        return "config".into();
+    }
+    path.replace('[', ".").replace(']', "")
+}
