@@ -15,14 +15,19 @@
 //! - [`poles`]: poles, damping and zeros;
 //! - [`analysis`]: the whole pipeline, with a cache that redoes only what a change needs;
 //! - [`report`]: our figures beside the paper's Tables 3–11;
-//! - [`charts`]: drawing on any plotters backend (canvas on the page, SVG in tests).
+//! - [`freq`], [`comfort`], [`sweep`]: frequency response, ISO 2631 comfort and road holding, robustness;
+//! - [`charts`]: drawing on any plotters backend (canvas on the page, SVG in tests);
+//! - [`cli`]: the `sprung` command line (the binary is a thin wrapper).
 //!
 //! The `web` module (wasm32 only) wires the page to this core.
 
 pub mod analysis;
 pub mod charts;
+pub mod cli;
 pub mod closed_loop;
+pub mod comfort;
 pub mod error;
+pub mod freq;
 pub mod lqr;
 pub mod lti;
 pub mod metrics;
@@ -34,6 +39,7 @@ pub mod rng;
 pub mod road;
 pub mod scenario;
 pub mod simulate;
+pub mod sweep;
 
 #[cfg(target_arch = "wasm32")]
 pub mod web;
