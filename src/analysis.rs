@@ -5,6 +5,7 @@
 use serde::Serialize;
 
 use crate::closed_loop::{self, ClosedLoop, Output, Suspension};
+use crate::comfort::{self, Comfort, WkFilter};
 use crate::error::Result;
 use crate::lqr::{self, LqrDesign};
 use crate::metrics::{extremes, step_metrics, Extremes, StepMetrics};
@@ -36,6 +37,8 @@ pub struct SuspensionResult {
     pub metrics: Vec<StepMetrics>,
     pub extremes: Extremes,
     pub pole_zero: PoleZero,
+    /// ISO 2631 comfort and road-holding figures.
+    pub comfort: Comfort,
 }
 
 impl Analysis {
@@ -175,13 +178,21 @@ impl Engine {
         }
 
         let mut suspensions = Vec::with_capacity(3);
+        let mut wk: Option<WkFilter> = None;
         for (which, slot) in Suspension::ALL.into_iter().zip(&slots) {
             let reuse = !rec.road && !rec.discretised[which.index()];
-            let trace = match (&self.last, reuse) {
-                (Some(last), true) => last.get(which).trace.clone(),
+            let (trace, comfort) = match (&self.last, reuse) {
+                (Some(last), true) => (last.get(which).trace.clone(), last.get(which).comfort),
                 _ => {
                     rec.simulated[which.index()] = true;
-                    slot.discrete.run(&zr)
+                    let trace = slot.discrete.run(&zr);
+                    let filter = match wk.take() {
+                        Some(f) => f,
+                        None => WkFilter::new(s.dt)?,
+                    };
+                    let c = comfort::assess(&t, &trace, &plant, s.road.start, &filter);
+                    wk = Some(filter);
+                    (trace, c)
                 }
             };
             let metrics = Output::ALL
@@ -195,6 +206,7 @@ impl Engine {
                 trace,
                 metrics,
                 pole_zero: slot.pole_zero.clone(),
+                comfort,
             });
         }
 

@@ -1,1 +1,354 @@
-//! (in progress)
+//! Ride comfort (ISO 2631-1) and road holding figures of one suspension's time response.
+//!
+//! **Wk weighting** (ISO 2631-1:1997 Annex A, vertical seat acceleration; parameters as in ISO 8041),
+//! with p = jω, ωi = 2π·fi:
+//!
+//! ```text
+//! band limiting  Hh(p) = 1 / (1 + √2·ω1/p + (ω1/p)²)                 f1 = 0.4 Hz
+//!                Hl(p) = 1 / (1 + √2·p/ω2 + (p/ω2)²)                 f2 = 100 Hz
+//! a-v transition Ht(p) = (1 + p/ω3) / (1 + p/(Q4·ω4) + (p/ω4)²)      f3 = f4 = 12.5 Hz, Q4 = 0.63
+//! upward step    Hs(p) = (1 + p/(Q5·ω5) + (p/ω5)²) / (1 + p/(Q6·ω6) + (p/ω6)²) · (ω5/ω6)²
+//!                                                                   f5 = 2.37 Hz, Q5 = 0.91,
+//!                                                                   f6 = 3.35 Hz, Q6 = 0.91
+//! Wk(p) = Hh·Hl·Ht·Hs   (gain K = 1)
+//! ```
+//!
+//! [`wk`] evaluates this product as written. [`wk_state_space`] realises the same filter as a cascade
+//! of four second-order sections (8 states, D = 0), and [`WkFilter`] discretises it exactly for a
+//! body-acceleration signal that is linear between samples (a first-order hold, the same convention
+//! as the simulation's road): the input is appended to the state and its constant slope over each step
+//! is the held input of one matrix exponential ([`crate::lti::discretise`]). The filter starts at rest.
+//!
+//! **Figures** ([`assess`]), over the samples from the one just before `road.start` to the end (as
+//! [`crate::metrics`] looks at them):
+//! - aw: RMS of the Wk-weighted body acceleration, m/s²; its crest factor (peak |aw(t)| / aw) and the
+//!   vibration dose value VDV = (∫ aw(t)⁴ dt)^¼, m/s^1.75 (ISO 2631-1 prefers VDV when the crest factor
+//!   is above 9, as for a single bump);
+//! - the comfort label of ISO 2631-1 Annex C from aw (see [`ComfortLabel::from_aw`]);
+//! - dynamic tyre load coefficient: standard deviation of the tyre force kus·x3 + bus·x3' over the
+//!   static wheel load (ms + mus)·g, g = 9.81 m/s², ms the plant's sprung mass. x3' is the central
+//!   difference of the sampled tyre deflection (one-sided at the ends), so the figure is exact for
+//!   bus = 0 (the paper's tyre) and O(dt²) otherwise;
+//! - suspension working space: the largest |travel| over the whole window, m.
+
+use nalgebra::{Complex, DMatrix, DVector};
+use serde::Serialize;
+
+use crate::closed_loop::Output;
+use crate::error::{Error, Result};
+use crate::lti::discretise;
+use crate::metrics::index_before;
+use crate::scenario::Vehicle;
+use crate::simulate::Trace;
+
+/// Standard gravity used for the static wheel load, m/s².
+pub const G: f64 = 9.81;
+
+/// Wk parameters (Hz, and quality factors).
+pub const F1: f64 = 0.4;
+pub const F2: f64 = 100.0;
+pub const Q1: f64 = std::f64::consts::FRAC_1_SQRT_2;
+pub const F3: f64 = 12.5;
+pub const F4: f64 = 12.5;
+pub const Q4: f64 = 0.63;
+pub const F5: f64 = 2.37;
+pub const Q5: f64 = 0.91;
+pub const F6: f64 = 3.35;
+pub const Q6: f64 = 0.91;
+
+fn w(f: f64) -> f64 {
+    2.0 * std::f64::consts::PI * f
+}
+
+/// Wk(p) at a complex p, evaluated as the product of the standard's four factors.
+pub fn wk(p: Complex<f64>) -> Complex<f64> {
+    let one = Complex::new(1.0, 0.0);
+    let (w1, w2, w3, w4, w5, w6) = (w(F1), w(F2), w(F3), w(F4), w(F5), w(F6));
+    let hh = one / (one + w1 / (Q1 * p) + (w1 / p) * (w1 / p));
+    let hl = one / (one + p / (Q1 * w2) + (p / w2) * (p / w2));
+    let ht = (one + p / w3) / (one + p / (Q4 * w4) + (p / w4) * (p / w4));
+    let hs = (one + p / (Q5 * w5) + (p / w5) * (p / w5))
+        / (one + p / (Q6 * w6) + (p / w6) * (p / w6))
+        * ((w5 / w6) * (w5 / w6));
+    hh * hl * ht * hs
+}
+
+/// |Wk(j·2πf)|.
+pub fn wk_magnitude(f_hz: f64) -> f64 {
+    wk(Complex::new(0.0, w(f_hz))).norm()
+}
+
+/// A second-order section (b2 s² + b1 s + b0) / (s² + a1 s + a0).
+struct Biquad {
+    b: [f64; 3],
+    a1: f64,
+    a0: f64,
+}
+
+/// The four sections of Wk with monic denominators (same factors as [`wk`], multiplied out).
+fn sections() -> [Biquad; 4] {
+    let (w1, w2, w3, w4, w5, w6) = (w(F1), w(F2), w(F3), w(F4), w(F5), w(F6));
+    [
+        // Hl = ω2² / (s² + ω2/Q1 s + ω2²)
+        Biquad {
+            b: [w2 * w2, 0.0, 0.0],
+            a1: w2 / Q1,
+            a0: w2 * w2,
+        },
+        // Hh = s² / (s² + ω1/Q1 s + ω1²)
+        Biquad {
+            b: [0.0, 0.0, 1.0],
+            a1: w1 / Q1,
+            a0: w1 * w1,
+        },
+        // Ht = (ω4² + ω4²/ω3 s) / (s² + ω4/Q4 s + ω4²)
+        Biquad {
+            b: [w4 * w4, w4 * w4 / w3, 0.0],
+            a1: w4 / Q4,
+            a0: w4 * w4,
+        },
+        // Hs = (s² + ω5/Q5 s + ω5²) / (s² + ω6/Q6 s + ω6²)
+        Biquad {
+            b: [w5 * w5, w5 / Q5, 1.0],
+            a1: w6 / Q6,
+            a0: w6 * w6,
+        },
+    ]
+}
+
+/// Wk as a state-space system (A, B, C, D), the four sections in cascade.
+///
+/// Each section, with ω = √a0, has states q1' = ω·q2, q2' = −ω·q1 − a1·q2 + ω·u (so q1 = ω²/den·u and
+/// q2 = ω·s/den·u, both of order u), output y = (b0 − b2·a0)/ω²·q1 + (b1 − b2·a1)/ω·q2 + b2·u.
+pub fn wk_state_space() -> (DMatrix<f64>, DVector<f64>, DVector<f64>, f64) {
+    let secs = sections();
+    let n = 2 * secs.len();
+    let mut a = DMatrix::zeros(n, n);
+    let mut b = DVector::zeros(n);
+    // The current section's input as r·x + d·u.
+    let mut r = DVector::<f64>::zeros(n);
+    let mut d = 1.0;
+    for (k, sec) in secs.iter().enumerate() {
+        let i = 2 * k;
+        let om = sec.a0.sqrt();
+        a[(i, i + 1)] = om;
+        a[(i + 1, i)] = -om;
+        a[(i + 1, i + 1)] = -sec.a1;
+        for j in 0..n {
+            a[(i + 1, j)] += om * r[j];
+        }
+        b[i + 1] = om * d;
+        let c1 = (sec.b[0] - sec.b[2] * sec.a0) / (om * om);
+        let c2 = (sec.b[1] - sec.b[2] * sec.a1) / om;
+        r *= sec.b[2];
+        r[i] += c1;
+        r[i + 1] += c2;
+        d *= sec.b[2];
+    }
+    (a, b, r, d)
+}
+
+/// Wk discretised exactly at one time step for a piecewise-linear input (see the module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WkFilter {
+    /// States including the input state (the last one).
+    n: usize,
+    phi: Vec<f64>,
+    gamma: Vec<f64>,
+    /// Output row over [x; u].
+    c: Vec<f64>,
+    dt: f64,
+}
+
+impl WkFilter {
+    /// The filter at step `dt` (s).
+    pub fn new(dt: f64) -> Result<WkFilter> {
+        if !(dt > 0.0) || !dt.is_finite() {
+            return Err(Error::NotPositive {
+                field: "dt".into(),
+                value: dt,
+            });
+        }
+        let (a, b, c, d) = wk_state_space();
+        let nx = a.nrows();
+        let n = nx + 1;
+        let mut big = DMatrix::<f64>::zeros(n, n);
+        big.view_mut((0, 0), (nx, nx)).copy_from(&a);
+        big.view_mut((0, nx), (nx, 1)).copy_from(&b);
+        let mut e = DMatrix::<f64>::zeros(n, 1);
+        e[(nx, 0)] = 1.0;
+        let (phi, gamma) = discretise(&big, &e, dt)?;
+        let mut row: Vec<f64> = c.iter().copied().collect();
+        row.push(d);
+        Ok(WkFilter {
+            n,
+            phi: (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .map(|(i, j)| phi[(i, j)])
+                .collect(),
+            gamma: gamma.column(0).iter().copied().collect(),
+            c: row,
+            dt,
+        })
+    }
+
+    /// The time step the filter was made for, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The weighted signal of `u` (one value per sample, linear between), from rest.
+    pub fn run(&self, u: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let mut out = Vec::with_capacity(u.len());
+        let mut x = vec![0.0; n];
+        let mut next = vec![0.0; n];
+        if let Some(&u0) = u.first() {
+            x[n - 1] = u0;
+        }
+        let inv_dt = 1.0 / self.dt;
+        for k in 0..u.len() {
+            out.push(self.c.iter().zip(&x).map(|(c, x)| c * x).sum());
+            if k + 1 == u.len() {
+                break;
+            }
+            let v = (u[k + 1] - u[k]) * inv_dt;
+            for (i, nx) in next.iter_mut().enumerate() {
+                let row = &self.phi[i * n..(i + 1) * n];
+                *nx = row.iter().zip(&x).map(|(p, x)| p * x).sum::<f64>() + self.gamma[i] * v;
+            }
+            std::mem::swap(&mut x, &mut next);
+            x[n - 1] = u[k + 1];
+        }
+        out
+    }
+}
+
+/// The comfort classes of ISO 2631-1 Annex C (public transport), from the weighted RMS aw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ComfortLabel {
+    NotUncomfortable,
+    ALittleUncomfortable,
+    FairlyUncomfortable,
+    Uncomfortable,
+    VeryUncomfortable,
+    ExtremelyUncomfortable,
+}
+
+impl ComfortLabel {
+    /// The standard's bands overlap (< 0.315; 0.315–0.63; 0.5–1; 0.8–1.6; 1.25–2.5; > 2 m/s²). Our rule:
+    /// the most severe class whose lower limit aw reaches, i.e. boundaries at 0.315, 0.5, 0.8, 1.25
+    /// and 2 m/s². A non-finite aw is `ExtremelyUncomfortable`.
+    pub fn from_aw(aw: f64) -> ComfortLabel {
+        if !aw.is_finite() || aw >= 2.0 {
+            ComfortLabel::ExtremelyUncomfortable
+        } else if aw >= 1.25 {
+            ComfortLabel::VeryUncomfortable
+        } else if aw >= 0.8 {
+            ComfortLabel::Uncomfortable
+        } else if aw >= 0.5 {
+            ComfortLabel::FairlyUncomfortable
+        } else if aw >= 0.315 {
+            ComfortLabel::ALittleUncomfortable
+        } else {
+            ComfortLabel::NotUncomfortable
+        }
+    }
+
+    /// The standard's wording.
+    pub fn text(self) -> &'static str {
+        match self {
+            ComfortLabel::NotUncomfortable => "not uncomfortable",
+            ComfortLabel::ALittleUncomfortable => "a little uncomfortable",
+            ComfortLabel::FairlyUncomfortable => "fairly uncomfortable",
+            ComfortLabel::Uncomfortable => "uncomfortable",
+            ComfortLabel::VeryUncomfortable => "very uncomfortable",
+            ComfortLabel::ExtremelyUncomfortable => "extremely uncomfortable",
+        }
+    }
+}
+
+/// Comfort and road-holding figures of one suspension (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Comfort {
+    /// aw, m/s².
+    pub weighted_rms_accel: f64,
+    pub label: ComfortLabel,
+    /// Peak |aw(t)| / aw (0 when aw = 0).
+    pub crest_factor: f64,
+    /// Vibration dose value, m/s^1.75.
+    pub vdv: f64,
+    /// std(tyre force) / ((ms + mus)·g).
+    pub dynamic_tyre_load: f64,
+    /// Largest |travel|, m.
+    pub working_space: f64,
+}
+
+/// RMS, peak |·| and fourth-power dose (Σ y⁴·dt)^¼ of `y`.
+fn stats(y: &[f64], dt: f64) -> (f64, f64, f64) {
+    if y.is_empty() {
+        return (0.0, 0.0, 0.0);
+    }
+    let mut s2 = 0.0;
+    let mut s4 = 0.0;
+    let mut peak = 0.0f64;
+    for v in y {
+        let v2 = v * v;
+        s2 += v2;
+        s4 += v2 * v2;
+        peak = peak.max(v.abs());
+    }
+    ((s2 / y.len() as f64).sqrt(), peak, (s4 * dt).powf(0.25))
+}
+
+/// The RMS of `u` weighted by `filter`, over the samples from index `from` on.
+pub fn weighted_rms(filter: &WkFilter, u: &[f64], from: usize) -> f64 {
+    let y = filter.run(u);
+    stats(y.get(from..).unwrap_or(&[]), filter.dt()).0
+}
+
+/// The figures of a trace on times `t`, for the plant vehicle `plant`, the disturbance starting at
+/// `start`; `filter` must be made for the trace's time step.
+pub fn assess(t: &[f64], trace: &Trace, plant: &Vehicle, start: f64, filter: &WkFilter) -> Comfort {
+    let i0 = index_before(t, start);
+    let aw_signal = filter.run(trace.get(Output::BodyAccel));
+    let (aw, peak, vdv) = stats(aw_signal.get(i0..).unwrap_or(&[]), filter.dt());
+    let crest_factor = if aw > 0.0 { peak / aw } else { 0.0 };
+
+    let x3 = trace.get(Output::TyreDefl);
+    let dt = filter.dt();
+    let force = |k: usize| -> f64 {
+        let rate = if plant.tyre_damping == 0.0 || x3.len() < 2 {
+            0.0
+        } else if k == 0 {
+            (x3[1] - x3[0]) / dt
+        } else if k + 1 == x3.len() {
+            (x3[k] - x3[k - 1]) / dt
+        } else {
+            (x3[k + 1] - x3[k - 1]) / (2.0 * dt)
+        };
+        plant.tyre_stiffness * x3[k] + plant.tyre_damping * rate
+    };
+    let window = i0.min(x3.len())..x3.len();
+    let count = window.len();
+    let dynamic_tyre_load = if count == 0 {
+        0.0
+    } else {
+        let mean = window.clone().map(force).sum::<f64>() / count as f64;
+        let var = window.map(|k| (force(k) - mean).powi(2)).sum::<f64>() / count as f64;
+        var.sqrt() / ((plant.sprung_mass + plant.unsprung_mass) * G)
+    };
+    let working_space = trace
+        .get(Output::Travel)
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    Comfort {
+        weighted_rms_accel: aw,
+        label: ComfortLabel::from_aw(aw),
+        crest_factor,
+        vdv,
+        dynamic_tyre_load,
+        working_space,
+    }
+}

@@ -17,6 +17,8 @@
 //! - [`report`]: our figures beside the paper's Tables 3–11;
 //! - [`freq`], [`comfort`], [`sweep`]: frequency response, ISO 2631 comfort and road holding, robustness;
 //! - [`charts`]: drawing on any plotters backend (canvas on the page, SVG in tests);
+//! - [`controls`]: the page's controls as config key paths (pure, so it is tested natively);
+//! - [`permalink`]: a scenario as a compact URL fragment, and back;
 //! - [`cli`]: the `sprung` command line (the binary is a thin wrapper).
 //!
 //! The `web` module (wasm32 only) wires the page to this core.
@@ -26,12 +28,14 @@ pub mod charts;
 pub mod cli;
 pub mod closed_loop;
 pub mod comfort;
+pub mod controls;
 pub mod error;
 pub mod freq;
 pub mod lqr;
 pub mod lti;
 pub mod metrics;
 pub mod model;
+pub mod permalink;
 pub mod poles;
 pub mod report;
 pub mod riccati;

@@ -5,6 +5,13 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::error::{Error, Result};
 
+/// Largest matrix entry (in magnitude) that balancing handles: a row or column norm of up to ~10 such
+/// entries stays finite.
+const MAX_ENTRY: f64 = 1e150;
+
+/// Largest 1-norm of A·dt that [`discretise`] accepts (its 10th power stays finite).
+const MAX_EXP_NORM: f64 = 1e30;
+
 /// Eigenvalues of a real square matrix, balanced first (an exact diagonal similarity by powers of 2),
 /// then a real Schur form. Sorted by real part, then imaginary part.
 pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
@@ -15,6 +22,13 @@ pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
         return Err(Error::Numerical {
             what: "eigenvalues".into(),
             reason: "the matrix has non-finite entries".into(),
+        });
+    }
+    // nalgebra's balancing loops forever once a row or column norm overflows (|entry| above ~1e154).
+    if m.iter().any(|v| v.abs() > MAX_ENTRY) {
+        return Err(Error::Numerical {
+            what: "eigenvalues".into(),
+            reason: format!("the matrix has entries larger than {MAX_ENTRY:e} in magnitude"),
         });
     }
     let mut b = m.clone();
@@ -58,6 +72,20 @@ pub fn discretise(a: &DMatrix<f64>, b: &DMatrix<f64>, dt: f64) -> Result<(DMatri
             reason: "non-finite system matrix".into(),
         });
     }
+    // nalgebra's scaling and squaring forms powers up to the 10th of the matrix to choose its scaling;
+    // if they overflow it squares u64::MAX times (a hang). A norm of at most 1e30 keeps them finite.
+    let norm1 = big
+        .column_iter()
+        .map(|c| c.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    if norm1 > MAX_EXP_NORM {
+        return Err(Error::Numerical {
+            what: "discretisation".into(),
+            reason: format!(
+                "the system is too stiff for dt = {dt}: ‖A·dt‖₁ = {norm1:e} exceeds {MAX_EXP_NORM:e}"
+            ),
+        });
+    }
     let e = big.exp();
     if !e.iter().all(|v| v.is_finite()) {
         return Err(Error::Numerical {
@@ -94,7 +122,7 @@ pub fn siso_zeros(
     let mut a_work = a.clone();
     let mut b_work = b.clone();
     let mut c_work = c.clone();
-    if a_work.nrows() > 1 && a_work.iter().all(|v| v.is_finite()) {
+    if a_work.nrows() > 1 && a_work.iter().all(|v| v.is_finite() && v.abs() <= MAX_ENTRY) {
         // A_bal = D⁻¹ A D, so b_bal = D⁻¹ b and c_bal = c D; the zeros do not change.
         let dg = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut a_work);
         for i in 0..dg.len() {

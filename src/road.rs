@@ -1,7 +1,118 @@
 //! Road profiles zr(t), sampled at t = 0, dt, …, duration (both ends), linear between samples.
+//!
+//! The ISO 8608 random road is a sum of sinusoids in space (see [`iso8608_components`]).
 
 use crate::rng::Rng;
 use crate::scenario::{Noise, Road, RoadKind, Scenario};
+
+/// Lower end of the ISO 8608 road's spatial band, cycles/m (the standard's 0.011 cycles/m).
+pub const ISO8608_N_LO: f64 = 0.011;
+/// Upper end of the ISO 8608 road's spatial band, cycles/m (the standard's 2.83 cycles/m).
+pub const ISO8608_N_HI: f64 = 2.83;
+/// Number of equal-width bins the band is cut into (bin width ≈ 0.002 cycles/m).
+pub const ISO8608_BINS: usize = 1410;
+/// The reference spatial frequency n0 of ISO 8608, cycles/m.
+pub const ISO8608_N0: f64 = 0.1;
+
+/// One sinusoid of the ISO 8608 road: `amplitude·cos(2π·n·x + phase)` at distance x (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Component {
+    /// Spatial frequency n, cycles/m.
+    pub n: f64,
+    /// m.
+    pub amplitude: f64,
+    /// rad.
+    pub phase: f64,
+}
+
+/// ISO 8608 displacement PSD (one-sided) of the road's class, Gd(n) = Gd(n0)·(n/n0)^−2, m³.
+pub fn iso8608_psd(road: &Road, n: f64) -> f64 {
+    let r = n / ISO8608_N0;
+    road.class.gd_n0() / (r * r)
+}
+
+/// The sinusoids of the ISO 8608 road, one per bin of [`ISO8608_N_LO`, `ISO8608_N_HI`] cut into
+/// [`ISO8608_BINS`] equal bins [a, b]. Each carries exactly the bin's share of the variance,
+/// amplitude²/2 = ∫ₐᵇ Gd(n) dn = Gd(n0)·n0²·(1/a − 1/b), at a frequency drawn uniformly within the
+/// middle half of the bin, [a + w/4, b − w/4], and a phase uniform in [0, 2π) (both from `road.seed`,
+/// the same on every platform). The random frequencies keep the road from repeating (a grid of equal
+/// steps w would repeat every 1/w = 500 m); keeping them in the middle half keeps neighbours at least
+/// w/2 apart, so a record longer than about 4/w = 2 km resolves every line and its periodogram shows
+/// Gd. The road has the variance of Gd over the band exactly (in the ensemble over phases).
+pub fn iso8608_components(road: &Road) -> Vec<Component> {
+    let mut rng = Rng::new(road.seed);
+    let width = (ISO8608_N_HI - ISO8608_N_LO) / ISO8608_BINS as f64;
+    let c = road.class.gd_n0() * ISO8608_N0 * ISO8608_N0;
+    (0..ISO8608_BINS)
+        .map(|i| {
+            let a = ISO8608_N_LO + width * i as f64;
+            let b = a + width;
+            let n = a + width * (0.25 + 0.5 * (1.0 - rng.uniform_open0()));
+            let phase = 2.0 * std::f64::consts::PI * (1.0 - rng.uniform_open0());
+            Component {
+                n,
+                amplitude: (2.0 * c * (1.0 / a - 1.0 / b)).sqrt(),
+                phase,
+            }
+        })
+        .collect()
+}
+
+/// The ISO 8608 road at time t: zero before `road.start`, then h(x) − h(0) at distance
+/// x = v·(t − start), h the sum of [`iso8608_components`]; subtracting h(0) makes the road continuous
+/// where it starts. Costs one sum over all components; [`samples`] is the fast path.
+fn iso8608_profile(road: &Road, t: f64) -> f64 {
+    let tau = t - road.start;
+    if tau < 0.0 {
+        return 0.0;
+    }
+    let x = road.speed_kmh / 3.6 * tau;
+    let two_pi = 2.0 * std::f64::consts::PI;
+    iso8608_components(road)
+        .iter()
+        .map(|c| c.amplitude * (libm::cos(two_pi * c.n * x + c.phase) - libm::cos(c.phase)))
+        .sum()
+}
+
+/// The ISO 8608 road on the time grid (`samples` samples at step dt), as [`iso8608_profile`] but
+/// leaving out components above the grid's Nyquist frequency (v·n > 1/(2·dt)), which the samples
+/// cannot carry. Each phasor advances by one complex rotation per step and is re-seeded from `libm`'s
+/// sin/cos every 1024 steps, so rounding cannot drift.
+pub fn iso8608_samples(road: &Road, dt: f64, samples: usize) -> Vec<f64> {
+    let mut out = vec![0.0; samples];
+    let v = road.speed_kmh / 3.6;
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let first = (0..samples).find(|&k| sample_time(k, dt) >= road.start);
+    let Some(k0) = first else {
+        return out;
+    };
+    let nyquist = 0.5 / dt;
+    const RESEED: usize = 1024;
+    for c in iso8608_components(road) {
+        if !(v * c.n <= nyquist) {
+            continue;
+        }
+        let offset = c.amplitude * libm::cos(c.phase);
+        let (step_sin, step_cos) = (
+            libm::sin(two_pi * c.n * v * dt),
+            libm::cos(two_pi * c.n * v * dt),
+        );
+        let (mut re, mut im) = (0.0, 0.0);
+        for (k, z) in out.iter_mut().enumerate().skip(k0) {
+            if (k - k0) % RESEED == 0 {
+                let angle = two_pi * c.n * v * (sample_time(k, dt) - road.start) + c.phase;
+                re = c.amplitude * libm::cos(angle);
+                im = c.amplitude * libm::sin(angle);
+            } else {
+                let r = re * step_cos - im * step_sin;
+                im = re * step_sin + im * step_cos;
+                re = r;
+            }
+            *z += re - offset;
+        }
+    }
+    out
+}
 
 /// The deterministic part of the road at time t.
 pub fn profile(road: &Road, t: f64) -> f64 {
@@ -9,7 +120,8 @@ pub fn profile(road: &Road, t: f64) -> f64 {
         RoadKind::Bump => {
             let period = road.length / (road.speed_kmh / 3.6);
             let tau = t - road.start;
-            if (0.0..=period).contains(&tau) {
+            // A bump so short that its period underflows to 0 is no bump (and 0/0 would be NaN).
+            if period > 0.0 && (0.0..=period).contains(&tau) {
                 0.5 * road.height * (1.0 - (2.0 * std::f64::consts::PI * tau / period).cos())
             } else {
                 0.0
@@ -22,6 +134,7 @@ pub fn profile(road: &Road, t: f64) -> f64 {
                 0.0
             }
         }
+        RoadKind::Iso8608 => iso8608_profile(road, t),
     }
 }
 
@@ -54,7 +167,10 @@ pub fn noise_samples(noise: &Noise, dt: f64, samples: usize) -> Vec<f64> {
 /// The road of a scenario at every sample (profile plus noise, if any).
 pub fn samples(s: &Scenario) -> Vec<f64> {
     let n = s.steps() + 1;
-    let mut zr: Vec<f64> = (0..n).map(|k| profile(&s.road, sample_time(k, s.dt))).collect();
+    let mut zr: Vec<f64> = match s.road.kind {
+        RoadKind::Iso8608 => iso8608_samples(&s.road, s.dt, n),
+        _ => (0..n).map(|k| profile(&s.road, sample_time(k, s.dt))).collect(),
+    };
     if let Some(noise) = &s.noise {
         for (z, w) in zr.iter_mut().zip(noise_samples(noise, s.dt, n)) {
             *z += w;

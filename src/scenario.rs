@@ -124,6 +124,51 @@ pub enum RoadKind {
     Bump,
     /// zr = h for t ≥ t0.
     Step,
+    /// A random road of ISO 8608 class `class` driven at `speed_kmh`, seeded by `seed` (see
+    /// [`crate::road::iso8608_components`]); zero before t0. `height` and `length` are not used.
+    Iso8608,
+}
+
+/// ISO 8608 road class: Gd(n0) = 16·4^k × 10⁻⁶ m³ at n0 = 0.1 cycles/m, k = 0 for A … 7 for H.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub enum RoadClass {
+    A,
+    B,
+    #[default]
+    C,
+    D,
+    E,
+    F,
+    G,
+    H,
+}
+
+impl RoadClass {
+    pub const ALL: [RoadClass; 8] = [
+        RoadClass::A,
+        RoadClass::B,
+        RoadClass::C,
+        RoadClass::D,
+        RoadClass::E,
+        RoadClass::F,
+        RoadClass::G,
+        RoadClass::H,
+    ];
+
+    /// k = 0 for A … 7 for H.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The class letter ("A" … "H").
+    pub fn key(self) -> &'static str {
+        ["A", "B", "C", "D", "E", "F", "G", "H"][self.index()]
+    }
+
+    /// Gd(n0) = 16·4^k × 10⁻⁶ m³, the class's displacement PSD at n0 = 0.1 cycles/m.
+    pub fn gd_n0(self) -> f64 {
+        16e-6 * 4f64.powi(self.index() as i32)
+    }
 }
 
 /// The road profile. A step uses only `height` and `start`.
@@ -139,6 +184,10 @@ pub struct Road {
     pub speed_kmh: f64,
     /// Time the disturbance starts, s.
     pub start: f64,
+    /// ISO 8608 class (only for `kind = "iso8608"`).
+    pub class: RoadClass,
+    /// Seed of the ISO 8608 road's random phases (only for `kind = "iso8608"`).
+    pub seed: u64,
 }
 
 impl Default for Road {
@@ -149,6 +198,8 @@ impl Default for Road {
             length: 5.0,
             speed_kmh: 72.0,
             start: 1.0,
+            class: RoadClass::C,
+            seed: 1,
         }
     }
 }
@@ -409,13 +460,27 @@ impl Scenario {
         if r.kind == RoadKind::Bump {
             positive("road.length", r.length)?;
             positive("road.speed_kmh", r.speed_kmh)?;
+        } else if r.kind == RoadKind::Iso8608 {
+            finite("road.length", r.length)?;
+            positive("road.speed_kmh", r.speed_kmh)?;
         } else {
             finite("road.length", r.length)?;
             finite("road.speed_kmh", r.speed_kmh)?;
         }
         if let Some(n) = &self.noise {
             non_negative("noise.power", n.power)?;
-            positive("noise.sample_time", n.sample_time)?;
+            let ts = positive("noise.sample_time", n.sample_time)?;
+            // One Gaussian is drawn per hold interval, so bound their number as the steps are bounded.
+            if self.duration / ts > MAX_STEPS as f64 {
+                return Err(Error::OutOfRange {
+                    field: "noise.sample_time".into(),
+                    value: ts,
+                    range: format!(
+                        "at least duration / {MAX_STEPS} = {:e} s",
+                        self.duration / MAX_STEPS as f64
+                    ),
+                });
+            }
         }
         let duration = positive("duration", self.duration)?;
         let dt = positive("dt", self.dt)?;

@@ -73,14 +73,33 @@ impl Discrete {
     }
 
     /// Simulates from rest over the road samples `zr` (one per time sample).
+    ///
+    /// The only heap allocations are the five output signals. Orders 5 to 9 (every suspension of the
+    /// paper, and PID loops with up to five controller states) take a loop specialised on the order, with
+    /// the coefficients in fixed-size arrays; any other order takes the generic loop. Both sum each row
+    /// in the same order, so they give the same bits. State entries smaller than 1e-280 are set
+    /// to zero after each step, so that a response decaying towards zero never computes with subnormal
+    /// numbers (which cost about 100× a normal operation on x86).
     pub fn run(&self, zr: &[f64]) -> Trace {
+        match self.n {
+            5 => self.run_fixed::<5>(zr),
+            6 => self.run_fixed::<6>(zr),
+            7 => self.run_fixed::<7>(zr),
+            8 => self.run_fixed::<8>(zr),
+            9 => self.run_fixed::<9>(zr),
+            _ => self.run_generic(zr),
+        }
+    }
+
+    /// The loop for any order (and the fallback when the stored lengths do not match `n`).
+    fn run_generic(&self, zr: &[f64]) -> Trace {
         let n = self.n;
         let len = zr.len();
-        let mut out: [Vec<f64>; 5] = Default::default();
-        for s in out.iter_mut() {
-            s.resize(len, 0.0);
+        let mut out: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; len]);
+        if n == 0 || self.phi.len() != n * n || self.gamma.len() != n || self.c.len() != 5 * n {
+            return Trace { signals: out };
         }
-        // Fixed-size scratch, no allocation per step.
+        // Scratch allocated once, not per step.
         let mut x = vec![0.0; n];
         let mut next = vec![0.0; n];
         if let Some(&z0) = zr.first() {
@@ -88,21 +107,107 @@ impl Discrete {
         }
         let inv_dt = 1.0 / self.dt;
         for k in 0..len {
-            for (o, sig) in out.iter_mut().enumerate() {
-                let row = &self.c[o * n..(o + 1) * n];
+            for (sig, row) in out.iter_mut().zip(self.c.chunks_exact(n)) {
                 sig[k] = row.iter().zip(&x).map(|(c, x)| c * x).sum();
             }
             if k + 1 == len {
                 break;
             }
             let v = (zr[k + 1] - zr[k]) * inv_dt;
-            for (i, nx) in next.iter_mut().enumerate() {
-                let row = &self.phi[i * n..(i + 1) * n];
-                *nx = row.iter().zip(&x).map(|(p, x)| p * x).sum::<f64>() + self.gamma[i] * v;
+            for ((nx, row), g) in next
+                .iter_mut()
+                .zip(self.phi.chunks_exact(n))
+                .zip(&self.gamma)
+            {
+                *nx = row.iter().zip(&x).map(|(p, x)| p * x).sum::<f64>() + g * v;
             }
             std::mem::swap(&mut x, &mut next);
+            flush(&mut x[..n - 1]);
             x[n - 1] = zr[k + 1];
         }
         Trace { signals: out }
+    }
+
+    /// The loop for order `N`: Φ and C stored by column, so that one pass over x computes the next state
+    /// and the five outputs together, every row summed over j = 0, 1, … as in [`Discrete::run_generic`].
+    fn run_fixed<const N: usize>(&self, zr: &[f64]) -> Trace {
+        if self.phi.len() != N * N || self.gamma.len() != N || self.c.len() != 5 * N {
+            return self.run_generic(zr);
+        }
+        let len = zr.len();
+        let [mut o0, mut o1, mut o2, mut o3, mut o4]: [Vec<f64>; 5] =
+            std::array::from_fn(|_| vec![0.0; len]);
+        // Column j of Φ (all N rows; the road row's result is replaced by the sample) and of C.
+        let mut phi_t = [[0.0; N]; N];
+        let mut c_t = [[0.0; 5]; N];
+        for j in 0..N {
+            for i in 0..N {
+                phi_t[j][i] = self.phi[i * N + j];
+            }
+            for (o, c) in c_t[j].iter_mut().enumerate() {
+                *c = self.c[o * N + j];
+            }
+        }
+        let mut gamma = [0.0; N];
+        gamma.copy_from_slice(&self.gamma);
+        let mut x = [0.0; N];
+        if let Some(&z0) = zr.first() {
+            x[N - 1] = z0;
+        }
+        let inv_dt = 1.0 / self.dt;
+        {
+            let (o0, o1, o2, o3, o4) = (
+                &mut o0[..len],
+                &mut o1[..len],
+                &mut o2[..len],
+                &mut o3[..len],
+                &mut o4[..len],
+            );
+            for k in 0..len {
+                // -0.0 is the identity of addition, as in `Iterator::sum`.
+                let mut s = [-0.0; N];
+                let mut y = [-0.0; 5];
+                for j in 0..N {
+                    let xj = x[j];
+                    for i in 0..N {
+                        s[i] += phi_t[j][i] * xj;
+                    }
+                    for o in 0..5 {
+                        y[o] += c_t[j][o] * xj;
+                    }
+                }
+                o0[k] = y[0];
+                o1[k] = y[1];
+                o2[k] = y[2];
+                o3[k] = y[3];
+                o4[k] = y[4];
+                let Some(&z_next) = zr.get(k + 1) else {
+                    break;
+                };
+                let v = (z_next - zr[k]) * inv_dt;
+                for i in 0..N {
+                    x[i] = s[i] + gamma[i] * v;
+                }
+                flush(&mut x[..N - 1]);
+                x[N - 1] = z_next;
+            }
+        }
+        Trace {
+            signals: [o0, o1, o2, o3, o4],
+        }
+    }
+}
+
+/// State entries below this magnitude are set to zero after each step (see `Discrete::run`). Far below
+/// any physical value (the response is centimetres, the smallest coefficients of Φ and C are around
+/// 1e-20), and large enough that products with those coefficients stay normal numbers.
+const FLUSH_BELOW: f64 = 1e-280;
+
+#[inline(always)]
+fn flush(x: &mut [f64]) {
+    for v in x {
+        if v.abs() < FLUSH_BELOW {
+            *v = 0.0;
+        }
     }
 }

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Runs every test: formatting and lints (native and wasm32), the native test suite, the headless
+# browser tests (wasm-bindgen-test in Chromium) and the page-level check of the release build.
+# Installs whatever is missing first (scripts/ensure-tools.sh).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH="$HOME/.cargo/bin:$PATH"
+export CARGO_TERM_COLOR=never
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "tools"
+scripts/ensure-tools.sh
+
+step "cargo fmt --check"
+cargo fmt --check
+
+step "cargo clippy (native, all targets)"
+cargo clippy --all-targets -- -D warnings
+
+step "cargo clippy (wasm32)"
+cargo clippy --lib --target wasm32-unknown-unknown -- -D warnings
+cargo clippy --tests --target wasm32-unknown-unknown --test web -- -D warnings
+
+step "native tests"
+cargo test
+
+step "browser tests (wasm-bindgen-test, headless Chromium)"
+export CHROMEDRIVER=${CHROMEDRIVER:-/usr/bin/chromedriver}
+export WASM_BINDGEN_TEST_TIMEOUT=${WASM_BINDGEN_TEST_TIMEOUT:-120}
+cargo test --target wasm32-unknown-unknown --test web
+
+step "page-level check (trunk build --release, headless Chromium)"
+scripts/page-check.sh
+
+step "all tests passed"

@@ -1,0 +1,444 @@
+//! The page's control panel (pure, tested natively): one table of control specs, the markup built from it, and the mapping between
+//! the controls' values and the [`Scenario`] (by config key path, through serde, so the names on the
+//! page are exactly the keys of `sprung --config`).
+//!
+//! Every control is an `<input>` or `<select>` whose `name` is its config key path. A slider and its
+//! number box share the name; the slider carries `data-role="slider"` and, for log sliders,
+//! `data-scale="log"` (its value is log₁₀ of the config value; its lowest position means 0 where 0 is
+//! allowed). The number box (`data-role="number"`) always holds the config value itself.
+
+use serde_json::Value;
+
+use crate::scenario::{Noise, Scenario};
+
+/// How a control maps to its config value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kind {
+    /// A linear slider from `min` to `max` in steps of `step`.
+    Linear { min: f64, max: f64, step: f64 },
+    /// A log₁₀ slider from 10^lo to 10^hi; `zero` adds a lowest position meaning 0.
+    Log { lo: f64, hi: f64, zero: bool },
+    /// A checkbox.
+    Check,
+    /// A select with (value, label) options.
+    Select(&'static [(&'static str, &'static str)]),
+    /// A plain integer box.
+    Integer,
+}
+
+/// One control.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spec {
+    pub path: &'static str,
+    pub label: &'static str,
+    pub unit: &'static str,
+    pub kind: Kind,
+}
+
+const fn lin(path: &'static str, label: &'static str, unit: &'static str, min: f64, max: f64, step: f64) -> Spec {
+    Spec { path, label, unit, kind: Kind::Linear { min, max, step } }
+}
+
+const fn log(path: &'static str, label: &'static str, unit: &'static str, lo: f64, hi: f64, zero: bool) -> Spec {
+    Spec { path, label, unit, kind: Kind::Log { lo, hi, zero } }
+}
+
+const fn check(path: &'static str, label: &'static str) -> Spec {
+    Spec { path, label, unit: "", kind: Kind::Check }
+}
+
+/// The road kinds offered by the page.
+pub const ROAD_KINDS: &[(&str, &str)] = &[("bump", "1 − cos bump"), ("step", "step")];
+
+/// The groups of controls, in page order.
+pub const GROUPS: &[(&str, &[Spec])] = &[
+    (
+        "Vehicle",
+        &[
+            lin("vehicle.sprung_mass", "sprung mass ms", "kg", 50.0, 1000.0, 1.0),
+            lin("sprung_mass_error", "plant mass error", "×ms", -0.5, 1.0, 0.01),
+            lin("vehicle.unsprung_mass", "unsprung mass mus", "kg", 5.0, 200.0, 1.0),
+            log("vehicle.suspension_stiffness", "spring ks", "N/m", 3.0, 6.0, true),
+            lin("vehicle.suspension_damping", "damper bs", "N·s/m", 0.0, 10000.0, 1.0),
+            log("vehicle.tyre_stiffness", "tyre kus", "N/m", 4.0, 6.5, false),
+            lin("vehicle.tyre_damping", "tyre damping bus", "N·s/m", 0.0, 5000.0, 1.0),
+        ],
+    ),
+    (
+        "LQR weights",
+        &[
+            log("lqr.q.0", "q1 (travel)", "", -2.0, 12.0, true),
+            log("lqr.q.1", "q2 (body velocity)", "", -2.0, 12.0, true),
+            log("lqr.q.2", "q3 (tyre deflection)", "", -2.0, 12.0, true),
+            log("lqr.q.3", "q4 (wheel velocity)", "", -2.0, 12.0, true),
+            log("lqr.r", "r (force)", "", -6.0, 6.0, false),
+        ],
+    ),
+    (
+        "PID on body displacement",
+        &[
+            check("pid.body.enabled", "loop on"),
+            log("pid.body.kp", "Kp", "N/m", -2.0, 9.0, true),
+            log("pid.body.ki", "Ki", "N/(m·s)", -2.0, 9.0, true),
+            log("pid.body.kd", "Kd", "N·s/m", -2.0, 9.0, true),
+            log("pid.body.n", "N (filter)", "rad/s", 0.0, 5.0, true),
+        ],
+    ),
+    (
+        "PID on suspension travel",
+        &[
+            check("pid.travel.enabled", "loop on"),
+            log("pid.travel.kp", "Kp", "N/m", -2.0, 9.0, true),
+            log("pid.travel.ki", "Ki", "N/(m·s)", -2.0, 9.0, true),
+            log("pid.travel.kd", "Kd", "N·s/m", -2.0, 9.0, true),
+            log("pid.travel.n", "N (filter)", "rad/s", 0.0, 5.0, true),
+        ],
+    ),
+    (
+        "Road",
+        &[
+            Spec { path: "road.kind", label: "kind", unit: "", kind: Kind::Select(ROAD_KINDS) },
+            lin("road.height", "height", "m", -0.2, 0.2, 0.001),
+            lin("road.length", "bump length", "m", 0.5, 20.0, 0.1),
+            lin("road.speed_kmh", "speed", "km/h", 5.0, 150.0, 1.0),
+            lin("road.start", "start", "s", 0.0, 5.0, 0.01),
+            check("noise", "white noise"),
+            log("noise.power", "noise power", "m²·s", -9.0, -3.0, false),
+            lin("noise.sample_time", "noise hold", "s", 0.001, 1.0, 0.001),
+            Spec { path: "noise.seed", label: "noise seed", unit: "", kind: Kind::Integer },
+        ],
+    ),
+    (
+        "Simulation",
+        &[
+            lin("duration", "duration", "s", 0.5, 60.0, 0.5),
+            log("dt", "time step", "s", -4.0, -2.0, false),
+            lin("settling_band", "settling band", "×scale", 0.005, 0.2, 0.005),
+        ],
+    ),
+];
+
+/// All specs, flattened.
+pub fn all_specs() -> impl Iterator<Item = &'static Spec> {
+    GROUPS.iter().flat_map(|(_, specs)| specs.iter())
+}
+
+/// The spec of a path.
+pub fn spec(path: &str) -> Option<&'static Spec> {
+    all_specs().find(|s| s.path == path)
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn id_of(path: &str) -> String {
+    format!("ctl-{}", path.replace('.', "-"))
+}
+
+/// The markup of the control panel. It contains only our own static strings (no user input).
+pub fn markup() -> String {
+    let mut h = String::new();
+    for (title, specs) in GROUPS {
+        h.push_str(&format!("<fieldset class=\"group\"><legend>{}</legend>", escape(title)));
+        for s in specs.iter() {
+            let id = id_of(s.path);
+            let unit = if s.unit.is_empty() {
+                String::new()
+            } else {
+                format!("<span class=\"unit\">{}</span>", escape(s.unit))
+            };
+            h.push_str(&format!(
+                "<div class=\"ctl\" data-path=\"{p}\"><label for=\"{id}\">{l}</label>",
+                p = s.path,
+                l = escape(s.label)
+            ));
+            match s.kind {
+                Kind::Linear { min, max, step } => h.push_str(&format!(
+                    "<input type=\"range\" name=\"{p}\" data-role=\"slider\" min=\"{min}\" max=\"{max}\" step=\"{step}\" aria-label=\"{l} slider\">\
+                     <input type=\"number\" id=\"{id}\" name=\"{p}\" data-role=\"number\" step=\"any\">{unit}",
+                    p = s.path,
+                    l = escape(s.label)
+                )),
+                Kind::Log { lo, hi, zero } => {
+                    let min = if zero { lo - 0.5 } else { lo };
+                    h.push_str(&format!(
+                        "<input type=\"range\" name=\"{p}\" data-role=\"slider\" data-scale=\"log\" min=\"{min}\" max=\"{hi}\" step=\"0.01\" aria-label=\"{l} slider (log scale)\">\
+                         <input type=\"number\" id=\"{id}\" name=\"{p}\" data-role=\"number\" step=\"any\">{unit}",
+                        p = s.path,
+                        l = escape(s.label)
+                    ))
+                }
+                Kind::Check => h.push_str(&format!(
+                    "<input type=\"checkbox\" id=\"{id}\" name=\"{p}\" data-role=\"check\">",
+                    p = s.path
+                )),
+                Kind::Select(options) => {
+                    h.push_str(&format!("<select id=\"{id}\" name=\"{p}\" data-role=\"select\">", p = s.path));
+                    for (v, l) in options {
+                        h.push_str(&format!("<option value=\"{}\">{}</option>", escape(v), escape(l)));
+                    }
+                    h.push_str("</select>");
+                }
+                Kind::Integer => h.push_str(&format!(
+                    "<input type=\"number\" id=\"{id}\" name=\"{p}\" data-role=\"number\" step=\"1\" min=\"0\">",
+                    p = s.path
+                )),
+            }
+            h.push_str(&format!(
+                "<span class=\"field-error\" data-error-for=\"{p}\" role=\"alert\"></span></div>",
+                p = s.path
+            ));
+        }
+        h.push_str("</fieldset>");
+    }
+    h
+}
+
+/// A control value as the page holds it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Raw {
+    Number(f64),
+    Bool(bool),
+    Text(String),
+}
+
+/// The slider position for a config value.
+pub fn slider_position(kind: &Kind, value: f64) -> f64 {
+    match *kind {
+        Kind::Log { lo, hi, zero } => {
+            if value <= 0.0 {
+                if zero {
+                    lo - 0.5
+                } else {
+                    lo
+                }
+            } else {
+                value.log10().clamp(lo, hi)
+            }
+        }
+        Kind::Linear { min, max, .. } => value.clamp(min, max),
+        _ => value,
+    }
+}
+
+/// The config value for a slider position.
+pub fn slider_value(kind: &Kind, position: f64) -> f64 {
+    match *kind {
+        Kind::Log { lo, zero, .. } => {
+            if zero && position < lo {
+                0.0
+            } else {
+                10f64.powf(position)
+            }
+        }
+        _ => position,
+    }
+}
+
+/// Shortest readable text for a number in a number box (round-trips to 6 significant digits).
+pub fn format_number(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-3..1e6).contains(&a) {
+        let s = format!("{:.6}", v);
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        // Keep 6 significant digits.
+        let digits = 6 - (a.log10().floor() as i32 + 1);
+        let s2 = format!("{:.*}", digits.max(0) as usize, v);
+        let s2 = if s2.contains('.') {
+            s2.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s2
+        };
+        if s2.len() < s.len() {
+            s2
+        } else {
+            s.to_string()
+        }
+    } else {
+        let s = format!("{:.5e}", v);
+        // 1.20000e5 -> 1.2e5
+        if let Some((m, e)) = s.split_once('e') {
+            let m = if m.contains('.') { m.trim_end_matches('0').trim_end_matches('.') } else { m };
+            format!("{m}e{e}")
+        } else {
+            s
+        }
+    }
+}
+
+/// The value of `path` in `s`, as the page shows it.
+pub fn get(s: &Scenario, path: &str) -> Option<Raw> {
+    if path == "noise" {
+        return Some(Raw::Bool(s.noise.is_some()));
+    }
+    let v = serde_json::to_value(s).ok()?;
+    let v = if let Some(rest) = path.strip_prefix("noise.") {
+        // Show the noise settings even while noise is off.
+        let n = s.noise.unwrap_or_default();
+        serde_json::to_value(n).ok()?.get(rest)?.clone()
+    } else {
+        v.pointer(&pointer(path))?.clone()
+    };
+    match v {
+        Value::Number(n) => n.as_f64().map(Raw::Number),
+        Value::Bool(b) => Some(Raw::Bool(b)),
+        Value::String(t) => Some(Raw::Text(t)),
+        _ => None,
+    }
+}
+
+fn pointer(path: &str) -> String {
+    format!("/{}", path.replace('.', "/"))
+}
+
+/// A control value that cannot be applied, with the field it belongs to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldError {
+    pub field: String,
+    pub message: String,
+}
+
+/// Applies control values (path, raw) to a copy of `base`. Numbers must be finite; keys and types are
+/// checked by serde exactly as for a config file. Range checks are left to [`Scenario::validate`].
+pub fn apply(base: &Scenario, values: &[(String, Raw)]) -> Result<Scenario, FieldError> {
+    let mut v = serde_json::to_value(base).map_err(|e| FieldError {
+        field: "config".into(),
+        message: e.to_string(),
+    })?;
+    let mut noise_on = base.noise.is_some();
+    let mut noise = base.noise.unwrap_or_default();
+    let mut noise_fields: Vec<(String, Value)> = Vec::new();
+    for (path, raw) in values {
+        let json = match raw {
+            Raw::Number(x) => {
+                if !x.is_finite() {
+                    return Err(FieldError {
+                        field: path.clone(),
+                        message: format!("{path} must be a finite number"),
+                    });
+                }
+                let integer = matches!(spec(path).map(|s| s.kind), Some(Kind::Integer));
+                if integer {
+                    if *x < 0.0 || x.fract() != 0.0 || *x > 9.0e15 {
+                        return Err(FieldError {
+                            field: path.clone(),
+                            message: format!("{path} must be a whole number 0 or more, got {x}"),
+                        });
+                    }
+                    Value::from(*x as u64)
+                } else {
+                    serde_json::Number::from_f64(*x).map(Value::Number).unwrap_or(Value::Null)
+                }
+            }
+            Raw::Bool(b) => Value::Bool(*b),
+            Raw::Text(t) => Value::String(t.clone()),
+        };
+        if path == "noise" {
+            noise_on = matches!(raw, Raw::Bool(true));
+        } else if let Some(rest) = path.strip_prefix("noise.") {
+            noise_fields.push((rest.to_string(), json));
+        } else {
+            match v.pointer_mut(&pointer(path)) {
+                Some(slot) => *slot = json,
+                None => {
+                    return Err(FieldError {
+                        field: path.clone(),
+                        message: format!("{path} is not a config key"),
+                    })
+                }
+            }
+        }
+    }
+    if !noise_fields.is_empty() {
+        let mut nv = serde_json::to_value(noise).map_err(|e| FieldError {
+            field: "noise".into(),
+            message: e.to_string(),
+        })?;
+        for (k, val) in noise_fields {
+            if let Some(slot) = nv.get_mut(&k) {
+                *slot = val;
+            }
+        }
+        noise = serde_json::from_value::<Noise>(nv).map_err(|e| FieldError {
+            field: "noise".into(),
+            message: e.to_string(),
+        })?;
+    }
+    if let Some(obj) = v.as_object_mut() {
+        obj.insert(
+            "noise".into(),
+            if noise_on {
+                serde_json::to_value(noise).unwrap_or(Value::Null)
+            } else {
+                Value::Null
+            },
+        );
+    }
+    let text = v.to_string();
+    Scenario::from_json_unchecked(&text).map_err(|e| FieldError {
+        field: e.field().unwrap_or_else(|| "config".into()),
+        message: e.to_string(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_control_reads_a_config_key() {
+        let s = Scenario::default();
+        for spec in all_specs() {
+            assert!(get(&s, spec.path).is_some(), "{} is not a config key", spec.path);
+        }
+    }
+
+    #[test]
+    fn applying_the_shown_values_changes_nothing() {
+        let s = Scenario::default();
+        let values: Vec<(String, Raw)> = all_specs()
+            .map(|spec| (spec.path.to_string(), get(&s, spec.path).unwrap()))
+            .collect();
+        assert_eq!(apply(&s, &values).unwrap(), s);
+    }
+
+    #[test]
+    fn apply_sets_one_field_and_keeps_the_others() {
+        let s = Scenario::default();
+        let out = apply(&s, &[("lqr.q.2".into(), Raw::Number(42.0))]).unwrap();
+        assert_eq!(out.lqr.q, vec![1e10, 1e8, 42.0, 1.0]);
+        assert_eq!(out.vehicle, s.vehicle);
+        let err = apply(&s, &[("lqr.r".into(), Raw::Number(f64::NAN))]).unwrap_err();
+        assert_eq!(err.field, "lqr.r");
+        let on = apply(&s, &[("noise".into(), Raw::Bool(true)), ("noise.seed".into(), Raw::Number(7.0))]).unwrap();
+        assert_eq!(on.noise.unwrap().seed, 7);
+        assert_eq!(on.noise.unwrap().power, Noise::default().power);
+    }
+
+    #[test]
+    fn log_slider_round_trips_and_has_a_zero_stop() {
+        let k = Kind::Log { lo: -2.0, hi: 9.0, zero: true };
+        for v in [0.01, 1.0, 3.2e5, 1e9] {
+            let back = slider_value(&k, slider_position(&k, v));
+            assert!((back - v).abs() <= 1e-12 * v);
+        }
+        assert_eq!(slider_value(&k, slider_position(&k, 0.0)), 0.0);
+    }
+
+    #[test]
+    fn numbers_are_short_and_exact_enough() {
+        assert_eq!(format_number(234.0), "234");
+        assert_eq!(format_number(3.2e5), "320000");
+        assert_eq!(format_number(1e10), "1e10");
+        assert_eq!(format_number(0.001), "0.001");
+        assert_eq!(format_number(1e-5), "1e-5");
+        for v in [1.234567e-7, 0.123456, 77324.73, -88.2976, 1e10] {
+            let back: f64 = format_number(v).parse().unwrap();
+            assert!((back - v).abs() <= 1e-5 * v.abs(), "{v} -> {}", format_number(v));
+        }
+    }
+}

@@ -1,0 +1,757 @@
+//! The app: state, event handling, the one rAF loop, and drawing.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use plotters::prelude::*;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{Element, Event, HtmlCanvasElement, HtmlElement};
+
+use super::backend::PageBackend;
+use super::dom::{self, as_input, as_select, attr_sel, query, query_all};
+use super::table;
+use crate::analysis::{Analysis, Engine};
+use crate::charts::{self, PzView, Style};
+use crate::closed_loop::Output;
+use crate::controls::{self, format_number, Kind, Raw};
+use crate::scenario::{Preset, Scenario};
+
+/// The time charts, by canvas id.
+const TIME_CHARTS: [(&str, Output); 3] = [
+    ("chart-travel", Output::Travel),
+    ("chart-accel", Output::BodyAccel),
+    ("chart-disp", Output::BodyDisp),
+];
+
+/// How the app ties itself to the page.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct MountOptions {
+    /// Keep the URL fragment in step with the settings (permalink, back/forward).
+    pub sync_url: bool,
+    /// Keep the last good settings in localStorage.
+    pub storage: bool,
+}
+
+/// The localStorage key of the last good settings (a permalink fragment).
+pub const STORAGE_KEY: &str = "sprung.last";
+
+type Frame = Rc<RefCell<Option<Closure<dyn FnMut(f64)>>>>;
+
+struct State {
+    root: Element,
+    options: MountOptions,
+    /// The fragment last written to the URL, so our own writes are not read back as navigation.
+    fragment: String,
+    /// Push a history entry at the next successful update (a committed change, not a drag).
+    push_history: bool,
+    /// The last scenario that computed successfully.
+    scenario: Scenario,
+    engine: Engine,
+    dirty: bool,
+    frame_requested: bool,
+    updates: u32,
+    pz_output: Output,
+    pz_view: PzView,
+    /// The control edited last, where a message goes when the error names no field.
+    last_edited: Option<String>,
+}
+
+/// A mounted app. Dropping it removes its event listeners.
+pub struct App {
+    state: Rc<RefCell<State>>,
+    _listeners: Vec<(Element, &'static str, Closure<dyn FnMut(Event)>)>,
+    _frame: Frame,
+}
+
+impl Drop for App {
+    fn drop(&mut self) {
+        for (el, kind, cb) in &self._listeners {
+            let _ = el.remove_event_listener_with_callback(kind, cb.as_ref().unchecked_ref());
+        }
+    }
+}
+
+impl App {
+    /// Runs a pending update now (what the animation frame does). Returns whether one ran.
+    pub fn flush(&self) -> bool {
+        run_update(&self.state)
+    }
+
+    /// The last good scenario.
+    pub fn scenario(&self) -> Scenario {
+        self.state.borrow().scenario.clone()
+    }
+
+    /// The last good analysis.
+    pub fn analysis(&self) -> Option<Analysis> {
+        self.state.borrow().engine.last().cloned()
+    }
+
+    /// Completed updates.
+    pub fn updates(&self) -> u32 {
+        self.state.borrow().updates
+    }
+
+    /// The permalink fragment of the last good scenario (without `#`).
+    pub fn permalink(&self) -> String {
+        crate::permalink::encode(&self.state.borrow().scenario)
+    }
+
+    /// Shows messages (for example about a link that could not be read in full).
+    pub fn show_messages(&self, errors: &[crate::controls::FieldError]) {
+        let root = self.state.borrow().root.clone();
+        let pairs: Vec<(String, String)> = errors.iter().map(|e| (e.field.clone(), e.message.clone())).collect();
+        show_errors(&root, &pairs);
+    }
+}
+
+fn shell_markup() -> String {
+    let presets: String = Preset::ALL
+        .iter()
+        .map(|p| format!("<button type=\"button\" data-preset=\"{}\">{}</button>", p.key(), p.title()))
+        .collect();
+    let pz_options: String = Output::PAPER
+        .iter()
+        .map(|o| format!("<option value=\"{}\">{}</option>", o.key(), o.label()))
+        .collect();
+    let legend: String = crate::closed_loop::Suspension::ALL
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            format!(
+                "<span class=\"key key-{}\"><i class=\"swatch s{i}\"></i>{}</span>",
+                s.key(),
+                s.label()
+            )
+        })
+        .collect();
+    format!(
+        r#"<header class="top">
+  <h1>Sprung <small>active-suspension lab</small></h1>
+  <nav class="presets" aria-label="presets">{presets}<button type="button" data-preset="nominal" data-reset="1">Reset to paper</button></nav>
+  <div class="legend-keys">{legend}</div>
+  <nav class="tools" aria-label="share and export">
+    <button type="button" data-action="copy-link" title="copy a link to this exact setting">Copy link</button>
+    <button type="button" data-action="export" title="download the config as JSON (runs unchanged in the sprung CLI)">Export config</button>
+    <button type="button" data-action="import" title="load a config JSON file">Import config</button>
+    <input type="file" id="import-file" accept="application/json,.json" hidden>
+    <button type="button" data-action="csv" title="the time responses, same columns as sprung simulate">Download CSV</button>
+    <button type="button" data-action="png" title="each chart as PNG">Download PNG</button>
+    <button type="button" data-action="svg" title="each chart as SVG, drawn by the same code">Download SVG</button>
+  </nav>
+  <output id="share" aria-live="polite"></output>
+  <output id="status" data-compute-ms="" data-draw-ms="" data-updates="0" aria-live="polite">starting…</output>
+</header>
+<div class="layout">
+  <div class="controls" role="form" aria-label="settings">{controls}</div>
+  <main class="views">
+    <div id="error" role="alert" aria-live="assertive"></div>
+    <section class="charts">
+      <figure class="chart"><canvas id="chart-travel" aria-label="suspension travel against time"></canvas></figure>
+      <figure class="chart"><canvas id="chart-accel" aria-label="body acceleration against time"></canvas></figure>
+      <figure class="chart"><canvas id="chart-disp" aria-label="body displacement against time"></canvas></figure>
+      <figure class="chart pz">
+        <div class="pz-bar"><select id="pz-output" aria-label="output of the pole-zero map">{pz_options}</select>
+          <select id="pz-view" aria-label="pole-zero map view"><option value="symlog">symmetric-log axes</option><option value="zoom">zoom: |s| ≤ 60 rad/s</option></select></div>
+        <canvas id="chart-poles" aria-label="pole-zero map"></canvas>
+      </figure>
+    </section>
+    <section class="figures">
+      <div id="badges" class="badges"></div>
+      <table id="metrics"></table>
+    </section>
+  </main>
+</div>"#,
+        controls = controls::markup()
+    )
+}
+
+/// Mounts the app into `root` (replacing its content) with `initial` as the first scenario.
+pub fn mount(root: &Element, initial: Scenario) -> Result<App, JsError> {
+    mount_with(root, initial, MountOptions::default())
+}
+
+/// [`mount`] with options.
+pub fn mount_with(root: &Element, initial: Scenario, options: MountOptions) -> Result<App, JsError> {
+    root.set_inner_html(&shell_markup());
+    root.class_list().add_1("sprung-app").map_err(dom::js_err)?;
+    let state = Rc::new(RefCell::new(State {
+        root: root.clone(),
+        options,
+        fragment: String::new(),
+        push_history: false,
+        scenario: initial.clone(),
+        engine: Engine::default(),
+        dirty: true,
+        frame_requested: false,
+        updates: 0,
+        pz_output: Output::Travel,
+        pz_view: PzView::SymLog,
+        last_edited: None,
+    }));
+    write_controls(root, &initial);
+
+    let frame: Frame = Rc::new(RefCell::new(None));
+    {
+        let st = state.clone();
+        *frame.borrow_mut() = Some(Closure::new(move |_t: f64| {
+            st.borrow_mut().frame_requested = false;
+            run_update(&st);
+        }));
+    }
+
+    let mut listeners = Vec::new();
+    for kind in ["input", "change"] {
+        let st = state.clone();
+        let fr = frame.clone();
+        let cb = Closure::<dyn FnMut(Event)>::new(move |ev: Event| {
+            if ev.type_() == "change" && is_import_input(&ev) {
+                import_file(&st, &fr, &ev);
+                return;
+            }
+            on_input(&st, &ev);
+            if ev.type_() == "change" {
+                st.borrow_mut().push_history = true;
+            }
+            request_frame(&st, &fr);
+        });
+        root.add_event_listener_with_callback(kind, cb.as_ref().unchecked_ref())
+            .map_err(dom::js_err)?;
+        listeners.push((root.clone(), kind, cb));
+    }
+    {
+        let st = state.clone();
+        let fr = frame.clone();
+        let cb = Closure::<dyn FnMut(Event)>::new(move |ev: Event| {
+            if on_click(&st, &ev) {
+                st.borrow_mut().push_history = true;
+                request_frame(&st, &fr);
+            } else {
+                on_action(&st, &ev);
+            }
+        });
+        root.add_event_listener_with_callback("click", cb.as_ref().unchecked_ref())
+            .map_err(dom::js_err)?;
+        listeners.push((root.clone(), "click", cb));
+    }
+    {
+        let st = state.clone();
+        let fr = frame.clone();
+        let cb = Closure::<dyn FnMut(Event)>::new(move |_ev: Event| {
+            st.borrow_mut().dirty = true;
+            request_frame(&st, &fr);
+        });
+        let win = dom::window()?;
+        win.add_event_listener_with_callback("resize", cb.as_ref().unchecked_ref())
+            .map_err(dom::js_err)?;
+        listeners.push((win.unchecked_into::<Element>(), "resize", cb));
+    }
+    if options.sync_url {
+        // Back/forward (and a hand-edited fragment) restore the settings of that entry.
+        for kind in ["popstate", "hashchange"] {
+            let st = state.clone();
+            let fr = frame.clone();
+            let cb = Closure::<dyn FnMut(Event)>::new(move |_ev: Event| {
+                let hash = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
+                let fragment = hash.trim_start_matches('#').to_string();
+                if fragment == st.borrow().fragment {
+                    return;
+                }
+                let decoded = crate::permalink::decode(&fragment);
+                let root = st.borrow().root.clone();
+                write_controls(&root, &decoded.scenario);
+                {
+                    let mut s = st.borrow_mut();
+                    s.fragment = fragment;
+                    s.dirty = true;
+                }
+                request_frame(&st, &fr);
+            });
+            let win = dom::window()?;
+            win.add_event_listener_with_callback(kind, cb.as_ref().unchecked_ref())
+                .map_err(dom::js_err)?;
+            listeners.push((win.unchecked_into::<Element>(), kind, cb));
+        }
+    }
+    run_update(&state);
+    Ok(App {
+        state,
+        _listeners: listeners,
+        _frame: frame,
+    })
+}
+
+fn request_frame(st: &Rc<RefCell<State>>, frame: &Frame) {
+    let mut s = st.borrow_mut();
+    if !s.dirty || s.frame_requested {
+        return;
+    }
+    if let (Some(win), Some(cb)) = (web_sys::window(), frame.borrow().as_ref()) {
+        if win.request_animation_frame(cb.as_ref().unchecked_ref()).is_ok() {
+            s.frame_requested = true;
+        }
+    }
+}
+
+/// Keeps a slider and its number box in step, and marks the state dirty.
+fn on_input(st: &Rc<RefCell<State>>, ev: &Event) {
+    let Some(target) = ev.target().and_then(|t| t.dyn_into::<Element>().ok()) else {
+        return;
+    };
+    let id = target.id();
+    if id == "pz-output" || id == "pz-view" {
+        let mut s = st.borrow_mut();
+        if let Some(sel) = as_select(&target) {
+            if id == "pz-output" {
+                s.pz_output = Output::from_key(&sel.value()).unwrap_or(Output::Travel);
+            } else {
+                s.pz_view = if sel.value() == "zoom" {
+                    PzView::Linear { re: (-60.0, 10.0), im: (-60.0, 60.0) }
+                } else {
+                    PzView::SymLog
+                };
+            }
+        }
+        s.dirty = true;
+        return;
+    }
+    let Some(path) = target.get_attribute("name") else {
+        return;
+    };
+    let Some(spec) = controls::spec(&path) else {
+        return;
+    };
+    let root = st.borrow().root.clone();
+    if target.get_attribute("data-role").as_deref() == Some("slider") {
+        if let Some(slider) = as_input(&target) {
+            let value = controls::slider_value(&spec.kind, slider.value_as_number());
+            if let Some(number) = query(&root, &format!("input{}[data-role=number]", attr_sel("name", &path)))
+                .and_then(|e| as_input(&e))
+            {
+                number.set_value(&format_number(value));
+            }
+        }
+    } else if target.get_attribute("data-role").as_deref() == Some("number") {
+        if let (Some(number), Some(slider)) = (
+            as_input(&target),
+            query(&root, &format!("input{}[data-role=slider]", attr_sel("name", &path))).and_then(|e| as_input(&e)),
+        ) {
+            let v = number.value_as_number();
+            if v.is_finite() {
+                slider.set_value_as_number(controls::slider_position(&spec.kind, v));
+            }
+        }
+    }
+    let mut s = st.borrow_mut();
+    s.last_edited = Some(path);
+    s.dirty = true;
+}
+
+/// Preset buttons. Returns whether an update is needed.
+fn on_click(st: &Rc<RefCell<State>>, ev: &Event) -> bool {
+    let Some(target) = ev.target().and_then(|t| t.dyn_into::<Element>().ok()) else {
+        return false;
+    };
+    let Some(button) = target.closest("button[data-preset]").ok().flatten() else {
+        return false;
+    };
+    let Some(preset) = button.get_attribute("data-preset").and_then(|k| Preset::from_key(&k)) else {
+        return false;
+    };
+    let scenario = preset.scenario();
+    let root = st.borrow().root.clone();
+    write_controls(&root, &scenario);
+    let mut s = st.borrow_mut();
+    s.last_edited = None;
+    s.dirty = true;
+    true
+}
+
+/// Shows `scenario` in every control.
+pub(crate) fn write_controls(root: &Element, scenario: &Scenario) {
+    for spec in controls::all_specs() {
+        let Some(value) = controls::get(scenario, spec.path) else {
+            continue;
+        };
+        for el in query_all(root, &attr_sel("name", spec.path)) {
+            match (&value, as_input(&el), as_select(&el)) {
+                (Raw::Number(v), Some(input), _) => {
+                    if el.get_attribute("data-role").as_deref() == Some("slider") {
+                        input.set_value_as_number(controls::slider_position(&spec.kind, *v));
+                    } else {
+                        input.set_value(&format_number(*v));
+                    }
+                }
+                (Raw::Bool(b), Some(input), _) => input.set_checked(*b),
+                (Raw::Text(t), _, Some(select)) => select.set_value(t),
+                _ => {}
+            }
+        }
+    }
+}
+
+/// Reads every control: (path, value) pairs, and the paths whose text is not a number.
+fn read_controls(root: &Element) -> (Vec<(String, Raw)>, Vec<String>) {
+    let mut values = Vec::new();
+    let mut bad = Vec::new();
+    for spec in controls::all_specs() {
+        let sel = attr_sel("name", spec.path);
+        match spec.kind {
+            Kind::Check => {
+                if let Some(i) = query(root, &format!("input{sel}")).and_then(|e| as_input(&e)) {
+                    values.push((spec.path.to_string(), Raw::Bool(i.checked())));
+                }
+            }
+            Kind::Select(_) => {
+                if let Some(s) = query(root, &format!("select{sel}")).and_then(|e| as_select(&e)) {
+                    values.push((spec.path.to_string(), Raw::Text(s.value())));
+                }
+            }
+            _ => {
+                if let Some(i) = query(root, &format!("input{sel}[data-role=number]")).and_then(|e| as_input(&e)) {
+                    let v = i.value_as_number();
+                    if v.is_finite() {
+                        values.push((spec.path.to_string(), Raw::Number(v)));
+                    } else {
+                        bad.push(spec.path.to_string());
+                    }
+                }
+            }
+        }
+    }
+    (values, bad)
+}
+
+fn show_errors(root: &Element, errors: &[(String, String)]) {
+    for el in query_all(root, ".field-error") {
+        el.set_text_content(None);
+    }
+    for el in query_all(root, "[aria-invalid=true]") {
+        let _ = el.remove_attribute("aria-invalid");
+    }
+    let mut summary = Vec::new();
+    for (field, message) in errors {
+        // Errors about a group (e.g. "lqr") go next to its first control.
+        let target = query(root, &format!(".field-error{}", attr_sel("data-error-for", field))).or_else(|| {
+            query_all(root, ".field-error")
+                .into_iter()
+                .find(|e| e.get_attribute("data-error-for").is_some_and(|p| p.starts_with(&format!("{field}."))))
+        });
+        if let Some(t) = target {
+            t.set_text_content(Some(message));
+        }
+        for el in query_all(root, &format!("input{}", attr_sel("name", field))) {
+            let _ = el.set_attribute("aria-invalid", "true");
+        }
+        summary.push(message.clone());
+    }
+    let text = if summary.is_empty() {
+        String::new()
+    } else {
+        format!("{} — showing the last good result.", summary.join("; "))
+    };
+    dom::set_text(root, "#error", &text);
+}
+
+/// Reads the controls, recomputes and redraws. Returns whether an update ran.
+fn run_update(st: &Rc<RefCell<State>>) -> bool {
+    let t0 = dom::now_ms();
+    let mut s = st.borrow_mut();
+    if !s.dirty {
+        return false;
+    }
+    s.dirty = false;
+    let root = s.root.clone();
+    let (mut values, bad) = read_controls(&root);
+    let mut errors: Vec<(String, String)> = bad
+        .iter()
+        .map(|p| (p.clone(), format!("{p} must be a finite number")))
+        .collect();
+    // Apply what is valid; a field that fails is dropped (it keeps its last good value) and reported,
+    // so one bad box never blocks the other controls.
+    let mut result = None;
+    for _ in 0..8 {
+        let candidate = match controls::apply(&s.scenario, &values) {
+            Ok(c) => c,
+            Err(e) => {
+                let before = values.len();
+                values.retain(|(p, _)| *p != e.field);
+                errors.push((e.field.clone(), e.message));
+                if values.len() == before {
+                    break;
+                }
+                continue;
+            }
+        };
+        let engine_result = s.engine.update(&candidate).map(|_| ());
+        match engine_result {
+            Ok(()) => {
+                result = Some(candidate);
+                break;
+            }
+            Err(e) => {
+                let field = e
+                    .field()
+                    .filter(|f| values.iter().any(|(p, _)| p == f || p.starts_with(&format!("{f}."))))
+                    .or_else(|| s.last_edited.clone())
+                    .unwrap_or_else(|| "config".into());
+                errors.push((field.clone(), e.to_string()));
+                let before = values.len();
+                // Drop the field (or, for a group error like "lqr", the control edited last).
+                let drop = if values.iter().any(|(p, _)| *p == field) {
+                    field
+                } else {
+                    s.last_edited.clone().unwrap_or_default()
+                };
+                values.retain(|(p, _)| *p != drop);
+                if values.len() == before {
+                    break;
+                }
+            }
+        }
+    }
+    show_errors(&root, &errors);
+    let Some(scenario) = result else {
+        return false;
+    };
+    s.scenario = scenario;
+    remember(&mut s);
+    let t1 = dom::now_ms();
+    let pz_output = s.pz_output;
+    let pz_view = s.pz_view;
+    if let Some(a) = s.engine.last() {
+        draw_all(&root, a, pz_output, pz_view);
+        table::render(&root, a);
+    }
+    let t2 = dom::now_ms();
+    s.updates += 1;
+    if let Some(status) = query(&root, "#status") {
+        let _ = status.set_attribute("data-compute-ms", &format!("{:.3}", t1 - t0));
+        let _ = status.set_attribute("data-draw-ms", &format!("{:.3}", t2 - t1));
+        let _ = status.set_attribute("data-updates", &s.updates.to_string());
+        if s.updates == 1 {
+            // Milliseconds since navigation start, for the start-up budget.
+            let _ = status.set_attribute("data-first-draw-ms", &format!("{:.1}", dom::now_ms()));
+        }
+        status.set_text_content(Some(&format!(
+            "computed in {:.1} ms · drawn in {:.1} ms · update {}",
+            t1 - t0,
+            t2 - t1,
+            s.updates
+        )));
+    }
+    true
+}
+
+/// Sizes a canvas's backing store to its CSS size × devicePixelRatio and returns the ratio.
+fn fit_canvas(canvas: &HtmlCanvasElement) -> f64 {
+    let dpr = web_sys::window().map(|w| w.device_pixel_ratio()).unwrap_or(1.0).max(1.0);
+    let el: &HtmlElement = canvas.unchecked_ref();
+    let w = (el.client_width().max(1) as f64 * dpr).round() as u32;
+    let h = (el.client_height().max(1) as f64 * dpr).round() as u32;
+    if canvas.width() != w {
+        canvas.set_width(w);
+    }
+    if canvas.height() != h {
+        canvas.set_height(h);
+    }
+    dpr
+}
+
+fn canvas(root: &Element, id: &str) -> Option<HtmlCanvasElement> {
+    query(root, &format!("#{id}")).and_then(|e| e.dyn_into::<HtmlCanvasElement>().ok())
+}
+
+fn draw_all(root: &Element, a: &Analysis, pz_output: Output, pz_view: PzView) {
+    for (id, output) in TIME_CHARTS {
+        if let Some(c) = canvas(root, id) {
+            let dpr = fit_canvas(&c);
+            if let Some(backend) = PageBackend::new(c) {
+                let area = backend.into_drawing_area();
+                let style = Style { scale: dpr, ..Style::default() };
+                if let Err(e) = charts::draw_time(&area, a, output, &style, None) {
+                    web_sys::console::error_1(&format!("{id}: {e}").into());
+                }
+                let _ = area.present();
+            }
+        }
+    }
+    if let Some(c) = canvas(root, "chart-poles") {
+        let dpr = fit_canvas(&c);
+        if let Some(backend) = PageBackend::new(c) {
+            let area = backend.into_drawing_area();
+            let style = Style { scale: dpr, ..Style::default() };
+            if let Err(e) = charts::draw_pole_zero(&area, a, pz_output, &style, pz_view) {
+                web_sys::console::error_1(&format!("chart-poles: {e}").into());
+            }
+            let _ = area.present();
+        }
+    }
+}
+
+/// Writes the permalink to the URL (replacing the entry while dragging, pushing one on a committed
+/// change) and to localStorage.
+fn remember(s: &mut State) {
+    let fragment = crate::permalink::encode(&s.scenario);
+    let push = std::mem::take(&mut s.push_history);
+    if s.options.sync_url && fragment != s.fragment {
+        if let Some(win) = web_sys::window() {
+            if let Ok(history) = win.history() {
+                let url = format!("#{fragment}");
+                let _ = if push {
+                    history.push_state_with_url(&JsValue::NULL, "", Some(&url))
+                } else {
+                    history.replace_state_with_url(&JsValue::NULL, "", Some(&url))
+                };
+            }
+        }
+    }
+    if s.options.storage {
+        if let Some(storage) = web_sys::window().and_then(|w| w.local_storage().ok().flatten()) {
+            let _ = storage.set_item(STORAGE_KEY, &fragment);
+        }
+    }
+    s.fragment = fragment;
+}
+
+fn is_import_input(ev: &Event) -> bool {
+    ev.target()
+        .and_then(|t| t.dyn_into::<Element>().ok())
+        .is_some_and(|e| e.id() == "import-file")
+}
+
+fn set_share(root: &Element, text: &str) {
+    dom::set_text(root, "#share", text);
+}
+
+/// Saves `data` as a file named `name`.
+fn download(name: &str, mime: &str, data: &str) -> Result<(), JsValue> {
+    let parts = js_sys::Array::of1(&JsValue::from_str(data));
+    let opts = web_sys::BlobPropertyBag::new();
+    opts.set_type(mime);
+    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob)?;
+    let r = download_url(name, &url);
+    web_sys::Url::revoke_object_url(&url)?;
+    r
+}
+
+fn download_url(name: &str, url: &str) -> Result<(), JsValue> {
+    let doc = web_sys::window().and_then(|w| w.document()).ok_or_else(|| JsValue::from_str("no document"))?;
+    let a: web_sys::HtmlAnchorElement = doc.create_element("a")?.dyn_into()?;
+    a.set_href(url);
+    a.set_download(name);
+    a.click();
+    Ok(())
+}
+
+/// The toolbar's buttons.
+fn on_action(st: &Rc<RefCell<State>>, ev: &Event) {
+    let Some(target) = ev.target().and_then(|t| t.dyn_into::<Element>().ok()) else {
+        return;
+    };
+    let Some(button) = target.closest("button[data-action]").ok().flatten() else {
+        return;
+    };
+    let action = button.get_attribute("data-action").unwrap_or_default();
+    let (root, scenario, analysis, pz_output, pz_view) = {
+        let s = st.borrow();
+        (s.root.clone(), s.scenario.clone(), s.engine.last().cloned(), s.pz_output, s.pz_view)
+    };
+    let result: Result<(), JsValue> = match action.as_str() {
+        "copy-link" => {
+            let href = web_sys::window().and_then(|w| w.location().href().ok()).unwrap_or_default();
+            let base = href.split('#').next().unwrap_or_default().to_string();
+            let link = format!("{base}#{}", crate::permalink::encode(&scenario));
+            if let Some(win) = web_sys::window() {
+                let _ = win.navigator().clipboard().write_text(&link);
+            }
+            set_share(&root, &format!("link copied: {link}"));
+            Ok(())
+        }
+        "export" => download("sprung-config.json", "application/json", &scenario.to_json_pretty()),
+        "import" => {
+            if let Some(input) = query(&root, "#import-file").and_then(|e| as_input(&e)) {
+                input.set_value("");
+                input.click();
+            }
+            Ok(())
+        }
+        "csv" => match &analysis {
+            Some(a) => download("sprung-simulate.csv", "text/csv", &crate::cli::simulate_csv(a)),
+            None => Ok(()),
+        },
+        "png" => {
+            for id in ["chart-travel", "chart-accel", "chart-disp", "chart-poles"] {
+                if let Some(c) = canvas(&root, id) {
+                    if let Ok(url) = c.to_data_url() {
+                        let _ = download_url(&format!("sprung-{}.png", id.trim_start_matches("chart-")), &url);
+                    }
+                }
+            }
+            Ok(())
+        }
+        "svg" => {
+            if let Some(a) = &analysis {
+                for (id, output) in TIME_CHARTS {
+                    if let Ok(svg) = charts::to_svg(900, 500, |area| charts::draw_time(area, a, output, &Style::default(), None).map(|_| ())) {
+                        let _ = download(&format!("sprung-{}.svg", id.trim_start_matches("chart-")), "image/svg+xml", &svg);
+                    }
+                }
+                if let Ok(svg) = charts::to_svg(700, 600, |area| charts::draw_pole_zero(area, a, pz_output, &Style::default(), pz_view).map(|_| ())) {
+                    let _ = download("sprung-poles.svg", "image/svg+xml", &svg);
+                }
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    };
+    if let Err(e) = result {
+        set_share(&root, &format!("{action} failed: {e:?}"));
+    }
+}
+
+/// Reads the chosen config file; a bad file shows its message and changes nothing.
+fn import_file(st: &Rc<RefCell<State>>, fr: &Frame, ev: &Event) {
+    let Some(input) = ev.target().and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok()) else {
+        return;
+    };
+    let Some(file) = input.files().and_then(|f| f.get(0)) else {
+        return;
+    };
+    let st = st.clone();
+    let fr = fr.clone();
+    wasm_bindgen_futures::spawn_local(async move {
+        let root = st.borrow().root.clone();
+        let text = match wasm_bindgen_futures::JsFuture::from(file.text()).await {
+            Ok(t) => t.as_string().unwrap_or_default(),
+            Err(e) => {
+                show_errors(&root, &[("config".into(), format!("could not read the file: {e:?}"))]);
+                return;
+            }
+        };
+        import_text(&st, &fr, &text);
+    });
+}
+
+/// Applies a config JSON (the schema of `sprung --config`).
+fn import_text(st: &Rc<RefCell<State>>, fr: &Frame, text: &str) {
+    let root = st.borrow().root.clone();
+    match Scenario::from_json(text) {
+        Ok(s) => {
+            write_controls(&root, &s);
+            {
+                let mut state = st.borrow_mut();
+                state.dirty = true;
+                state.push_history = true;
+            }
+            set_share(&root, "config imported");
+            request_frame(st, fr);
+        }
+        Err(e) => {
+            let field = e.field().unwrap_or_else(|| "config".into());
+            show_errors(&root, &[(field, format!("import: {e}"))]);
+        }
+    }
+}

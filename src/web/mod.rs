@@ -1,0 +1,44 @@
+//! The page (wasm32 only): DOM wiring, app state and drawing, kept thin. It reads the controls into a
+//! [`crate::Scenario`], calls the core through a cached [`crate::Engine`], and draws with
+//! [`crate::charts`] on plotters-canvas backends. Input events are coalesced through one
+//! requestAnimationFrame callback: each event only marks the state dirty and asks for a frame.
+
+mod app;
+mod backend;
+mod dom;
+mod table;
+
+pub use app::{mount, mount_with, App, MountOptions, STORAGE_KEY};
+
+use wasm_bindgen::prelude::*;
+
+/// Entry point: mounts the app into `#app` when the page has one (the test page has none; tests mount
+/// their own).
+#[wasm_bindgen(start)]
+pub fn start() -> Result<(), JsValue> {
+    console_error_panic_hook::set_once();
+    let doc = dom::document()?;
+    if let Some(root) = doc.get_element_by_id("app") {
+        // The URL fragment wins; without one, the last settings kept in this browser.
+        let win = dom::window()?;
+        let hash = win.location().hash().unwrap_or_default();
+        let fragment = if hash.trim_start_matches('#').is_empty() {
+            win.local_storage()
+                .ok()
+                .flatten()
+                .and_then(|s| s.get_item(STORAGE_KEY).ok().flatten())
+                .unwrap_or_default()
+        } else {
+            hash
+        };
+        let decoded = crate::permalink::decode(&fragment);
+        let options = MountOptions { sync_url: true, storage: true };
+        let app = mount_with(&root, decoded.scenario, options)?;
+        if !decoded.errors.is_empty() {
+            app.show_messages(&decoded.errors);
+        }
+        // The page's app lives as long as the page.
+        std::mem::forget(app);
+    }
+    Ok(())
+}

@@ -1,0 +1,150 @@
+// Page-level check of a built Sprung page (trunk build --release output) in headless Chromium.
+//
+//   node tests/page/check.mjs --dist dist [--screenshots DIR] [--measure] [--json FILE]
+//
+// Always: serves DIST on 127.0.0.1, loads it, waits for the first update, checks that the four charts
+// are drawn (non-blank canvases), that the controls, charts and figures table are inside the viewport
+// and do not overlap at 1280×800 and 1024×768, and that no console error or page error was logged.
+// --measure: 100 scripted slider moves per slider group, median and worst compute/draw from #status,
+//   checked against the budgets (median compute ≤ 2 ms, worst compute+draw ≤ 16 ms); exits 1 if missed.
+import { chromium } from 'playwright-core';
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+
+const args = process.argv.slice(2);
+const opt = (name, dflt) => {
+  const i = args.indexOf(name);
+  return i >= 0 ? args[i + 1] : dflt;
+};
+const flag = (name) => args.includes(name);
+const dist = path.resolve(opt('--dist', 'dist'));
+const shots = opt('--screenshots', null);
+const jsonOut = opt('--json', null);
+const measure = flag('--measure');
+
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.png': 'image/png', '.svg': 'image/svg+xml', '.json': 'application/json' };
+const server = http.createServer((req, res) => {
+  const url = new URL(req.url, 'http://x');
+  let file = path.join(dist, decodeURIComponent(url.pathname));
+  if (!file.startsWith(dist)) { res.writeHead(403); res.end(); return; }
+  if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
+  fs.readFile(file, (err, data) => {
+    if (err) { res.writeHead(404); res.end('not found'); return; }
+    res.writeHead(200, { 'Content-Type': types[path.extname(file)] || 'application/octet-stream', 'Cache-Control': 'no-store' });
+    res.end(data);
+  });
+});
+await new Promise((r) => server.listen(0, '127.0.0.1', r));
+const base = `http://127.0.0.1:${server.address().port}/`;
+
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'],
+});
+const failures = [];
+const fail = (m) => { failures.push(m); console.error('FAIL: ' + m); };
+const report = { base, viewports: {}, groups: {} };
+
+async function openPage(width, height) {
+  const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  const t0 = Date.now();
+  await page.goto(base, { waitUntil: 'load' });
+  await page.waitForFunction(() => Number(document.querySelector('#status')?.dataset.updates || 0) >= 1, null, { timeout: 30000 });
+  const firstDraw = await page.evaluate(() => Number(document.querySelector('#status').dataset.firstDrawMs || NaN));
+  return { context, page, errors, firstDraw, wall: Date.now() - t0 };
+}
+
+async function layoutCheck(page, width, height) {
+  return page.evaluate(([w, h]) => {
+    const ids = ['.controls', '#chart-travel', '#chart-accel', '#chart-disp', '#chart-poles', '#metrics'];
+    const boxes = ids.map((s) => { const r = document.querySelector(s).getBoundingClientRect(); return { s, x: r.left, y: r.top, r: r.right, b: r.bottom }; });
+    const problems = [];
+    for (const b of boxes) {
+      if (b.r - b.x < 50 || b.b - b.y < 50) problems.push(`${b.s} is too small (${Math.round(b.r - b.x)}×${Math.round(b.b - b.y)})`);
+      if (b.x < -0.5 || b.y < -0.5 || b.r > w + 0.5 || b.b > h + 0.5) problems.push(`${b.s} is outside the ${w}×${h} viewport: ${JSON.stringify(b)}`);
+    }
+    for (let i = 0; i < boxes.length; i++) for (let j = i + 1; j < boxes.length; j++) {
+      const a = boxes[i], c = boxes[j];
+      const ox = Math.min(a.r, c.r) - Math.max(a.x, c.x), oy = Math.min(a.b, c.b) - Math.max(a.y, c.y);
+      if (ox > 0.5 && oy > 0.5) problems.push(`${a.s} overlaps ${c.s}`);
+    }
+    const blank = [];
+    for (const id of ['chart-travel', 'chart-accel', 'chart-disp', 'chart-poles']) {
+      const c = document.getElementById(id);
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let inked = 0;
+      for (let k = 3; k < d.length; k += 4 * 7) if (d[k] !== 0 && !(d[k - 3] > 250 && d[k - 2] > 250 && d[k - 1] > 250)) inked++;
+      if (inked < 50) blank.push(id);
+      if (c.width !== Math.round(c.clientWidth * devicePixelRatio)) problems.push(`${id} backing store ${c.width} ≠ CSS ${c.clientWidth} × dpr`);
+    }
+    if (blank.length) problems.push('blank charts: ' + blank.join(', '));
+    const tableRows = document.querySelectorAll('#metrics tbody tr').length;
+    if (tableRows !== 9) problems.push(`figures table has ${tableRows} rows, expected 9`);
+    return problems;
+  }, [width, height]);
+}
+
+for (const [w, h] of [[1280, 800], [1024, 768]]) {
+  const { context, page, errors, firstDraw, wall } = await openPage(w, h);
+  const problems = await layoutCheck(page, w, h);
+  problems.forEach((p) => fail(`${w}×${h}: ${p}`));
+  errors.forEach((e) => fail(`${w}×${h}: console error: ${e}`));
+  report.viewports[`${w}x${h}`] = { first_draw_ms: firstDraw, load_wall_ms: wall, problems };
+  console.log(`${w}×${h}: first draw at ${firstDraw.toFixed(0)} ms after navigation start; layout ${problems.length ? 'PROBLEMS' : 'ok'}`);
+  if (shots) {
+    fs.mkdirSync(shots, { recursive: true });
+    await page.screenshot({ path: path.join(shots, `page-${w}x${h}.png`) });
+  }
+  await context.close();
+}
+
+const quantile = (xs, q) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.floor(q * (s.length - 1) + 0.5))]; };
+
+if (measure) {
+  const { context, page, errors } = await openPage(1280, 800);
+  // One slider per group; each move sets a new position and waits for the update it causes.
+  const groups = {
+    vehicle: 'vehicle.sprung_mass', lqr: 'lqr.q.0', pid: 'pid.body.kp', road: 'road.height', simulation: 'settling_band',
+  };
+  for (const [group, name] of Object.entries(groups)) {
+    const samples = await page.evaluate(async (name) => {
+      const s = document.querySelector(`input[name="${name}"][data-role=slider]`);
+      const st = document.querySelector('#status');
+      const lo = Number(s.min), hi = Number(s.max);
+      const out = [];
+      for (let i = 0; i < 100; i++) {
+        const before = Number(st.dataset.updates);
+        s.value = String(lo + (hi - lo) * (0.25 + 0.5 * ((i * 37) % 100) / 100));
+        s.dispatchEvent(new Event('input', { bubbles: true }));
+        for (let k = 0; k < 20 && Number(st.dataset.updates) === before; k++) await new Promise((r) => requestAnimationFrame(r));
+        out.push([Number(st.dataset.computeMs), Number(st.dataset.drawMs)]);
+      }
+      return out;
+    }, name);
+    const compute = samples.map((x) => x[0]), draw = samples.map((x) => x[1]), total = samples.map((x) => x[0] + x[1]);
+    const g = {
+      slider: name, moves: samples.length,
+      compute_median_ms: quantile(compute, 0.5), compute_worst_ms: Math.max(...compute),
+      draw_median_ms: quantile(draw, 0.5), draw_worst_ms: Math.max(...draw),
+      total_median_ms: quantile(total, 0.5), total_worst_ms: Math.max(...total),
+    };
+    report.groups[group] = g;
+    console.log(`${group.padEnd(10)} (${name}): compute median ${g.compute_median_ms.toFixed(2)} ms, worst ${g.compute_worst_ms.toFixed(2)} ms; draw median ${g.draw_median_ms.toFixed(2)} ms, worst ${g.draw_worst_ms.toFixed(2)} ms; total worst ${g.total_worst_ms.toFixed(2)} ms`);
+    if (g.compute_median_ms > 2) fail(`${group}: median compute ${g.compute_median_ms} ms > 2 ms budget`);
+    if (g.total_worst_ms > 16) fail(`${group}: worst compute+draw ${g.total_worst_ms} ms > 16 ms budget`);
+  }
+  errors.forEach((e) => fail(`measure: console error: ${e}`));
+  await context.close();
+}
+
+await browser.close();
+server.close();
+if (jsonOut) fs.writeFileSync(jsonOut, JSON.stringify(report, null, 2));
+if (failures.length) { console.error(`page check: ${failures.length} failed`); process.exit(1); }
+console.log('page check: ok');
