@@ -1,7 +1,8 @@
 //! Native performance budgets of the core (`cargo bench`; see BENCHMARKS.md for the figures).
 //!
 //! Groups: the CARE/LQR solve, the discretisation of each closed loop, the simulation of each suspension
-//! (5 s at 1 ms, 60 s at 0.1 ms, over precomputed road samples), the metrics, poles and zeros, and one
+//! (5 s at 1 ms, 60 s at 0.1 ms, over precomputed road samples), the metrics, the comfort figures, poles
+//! and zeros, and one
 //! warmed-up [`Engine::update`] per slider group, as the page does it. Sample sizes and measurement
 //! times are small so that the whole run takes a few minutes on a loaded 2-core machine.
 
@@ -97,6 +98,27 @@ fn bench_metrics(c: &mut Criterion) {
     g.finish();
 }
 
+/// ISO 2631 comfort of one trace (what the engine adds per re-simulated suspension), for the breakdown
+/// of the engine figures.
+fn bench_comfort(c: &mut Criterion) {
+    let s = Scenario::default();
+    let zr = road::samples(&s);
+    let t: Vec<f64> = (0..zr.len()).map(|k| road::sample_time(k, s.dt)).collect();
+    let plant = s.plant_vehicle();
+    let mut g = c.benchmark_group("comfort");
+    g.bench_function("wk_filter_new", |b| {
+        b.iter(|| sprung::comfort::WkFilter::new(black_box(s.dt)))
+    });
+    let filter = sprung::comfort::WkFilter::new(s.dt).expect("Wk filter");
+    for (w, cl) in loops(&s) {
+        let trace = Discrete::new(&cl, s.dt).expect("discretisation").run(&zr);
+        g.bench_function(w.key(), |b| {
+            b.iter(|| sprung::comfort::assess(&t, black_box(&trace), &plant, s.road.start, &filter))
+        });
+    }
+    g.finish();
+}
+
 fn bench_poles(c: &mut Criterion) {
     let s = Scenario::default();
     let mut g = c.benchmark_group("poles");
@@ -162,6 +184,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = bench_lqr, bench_discretise, bench_simulate, bench_metrics, bench_poles, bench_engine
+    targets = bench_lqr, bench_discretise, bench_simulate, bench_metrics, bench_comfort, bench_poles, bench_engine
 }
 criterion_main!(benches);

@@ -3,7 +3,8 @@
 #   - the wasm32-unknown-unknown target (rustup);
 #   - wasm-bindgen-cli at exactly the wasm-bindgen version locked in Cargo.lock;
 #   - trunk 0.21.x (0.22 needs a newer rustc);
-#   - Debian's chromium, chromium-driver and binaryen (wasm-opt).
+#   - Debian's chromium and chromium-driver (browser tests);
+#   - the npm packages of tests/page (playwright-core for the page check, binaryen's wasm-opt).
 # Usage: scripts/ensure-tools.sh [--no-browser] [--no-trunk]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -55,7 +56,6 @@ if [ "$want_browser" = 1 ]; then
   command -v chromium >/dev/null 2>&1 || apt_missing+=(chromium)
   command -v chromedriver >/dev/null 2>&1 || apt_missing+=(chromium-driver)
 fi
-command -v wasm-opt >/dev/null 2>&1 || apt_missing+=(binaryen)
 if [ ${#apt_missing[@]} -gt 0 ]; then
   say "installing Debian packages: ${apt_missing[*]}"
   SUDO=""
@@ -63,4 +63,16 @@ if [ ${#apt_missing[@]} -gt 0 ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${apt_missing[@]}" >/dev/null
 fi
-say "ok: $(wasm-bindgen --version 2>/dev/null), $(trunk --version 2>/dev/null || echo 'no trunk'), $(chromium --version 2>/dev/null || echo 'no chromium'), wasm-opt $(wasm-opt --version 2>/dev/null | awk '{print $3}' || echo none)"
+if ! command -v npm >/dev/null 2>&1; then
+  say "installing Debian packages: nodejs npm"
+  SUDO=""
+  [ "$(id -u)" = 0 ] || SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq nodejs npm >/dev/null
+fi
+if [ ! -x tests/page/node_modules/.bin/wasm-opt ] || [ ! -d tests/page/node_modules/playwright-core ] \
+   || [ tests/page/package-lock.json -nt tests/page/node_modules/.package-lock.json ]; then
+  say "installing the npm packages of tests/page (playwright-core, binaryen)"
+  (cd tests/page && npm ci --no-audit --no-fund --silent)
+fi
+say "ok: $(wasm-bindgen --version 2>/dev/null), $(trunk --version 2>/dev/null || echo 'no trunk'), $(chromium --version 2>/dev/null || echo 'no chromium'), $(tests/page/node_modules/.bin/wasm-opt --version 2>/dev/null || echo 'no wasm-opt')"

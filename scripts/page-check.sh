@@ -4,6 +4,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="$HOME/.cargo/bin:$PATH"
-trunk build --release --dist target/dist-release >/dev/null
-( cd tests/page && { [ -d node_modules/playwright-core ] || npm ci --no-audit --no-fund --silent; } )
+mkdir -p target
+if ! trunk build --release --dist target/dist-release >target/trunk-build.log 2>&1; then
+  tail -30 target/trunk-build.log >&2
+  exit 1
+fi
+grep -h "post-build" target/trunk-build.log >&2 || true
+
 node tests/page/check.mjs --dist target/dist-release --screenshots target/screenshots "$@"

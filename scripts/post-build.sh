@@ -1,12 +1,22 @@
 #!/usr/bin/env bash
-# Trunk post-build hook: optimise the release wasm with Debian's wasm-opt when it is installed.
+# Trunk post-build hook: optimise the release wasm with binaryen's wasm-opt from the npm registry
+# (tests/page/node_modules, installed by scripts/ensure-tools.sh). Debian bookworm's binaryen (108) is
+# too old: it corrupts wasm-bindgen's reference-types table, so it is not used.
 set -euo pipefail
 [ "${TRUNK_PROFILE:-debug}" = "release" ] || exit 0
-command -v wasm-opt >/dev/null 2>&1 || { echo "post-build: no wasm-opt, skipping" >&2; exit 0; }
+[ -z "${SPRUNG_NO_WASM_OPT:-}" ] || { echo "post-build: SPRUNG_NO_WASM_OPT set, skipping wasm-opt" >&2; exit 0; }
+src=${TRUNK_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
+opt="$src/tests/page/node_modules/.bin/wasm-opt"
+if [ ! -x "$opt" ]; then
+  echo "post-build: $opt is missing (run scripts/ensure-tools.sh); the wasm is not optimised" >&2
+  exit 0
+fi
 for f in "$TRUNK_STAGING_DIR"/*.wasm; do
   [ -e "$f" ] || continue
   before=$(stat -c %s "$f")
-  wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals "$f" -o "$f.opt"
+  # The features rustc enables by default for wasm32-unknown-unknown (wasm-bindgen relies on reference types).
+  "$opt" -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
+    --enable-reference-types --enable-multivalue "$f" -o "$f.opt"
   mv "$f.opt" "$f"
-  echo "post-build: wasm-opt -O3 $(basename "$f"): $before -> $(stat -c %s "$f") bytes" >&2
+  echo "post-build: $("$opt" --version) -O3 $(basename "$f"): $before -> $(stat -c %s "$f") bytes" >&2
 done

@@ -20,7 +20,7 @@ cargo clippy --all-targets -- -D warnings
 
 step "cargo clippy (wasm32)"
 cargo clippy --lib --target wasm32-unknown-unknown -- -D warnings
-cargo clippy --tests --target wasm32-unknown-unknown --test web -- -D warnings
+cargo clippy --target wasm32-unknown-unknown --test web -- -D warnings
 
 step "native tests"
 cargo test

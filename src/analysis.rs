@@ -146,7 +146,9 @@ impl Engine {
             Some((k, t, zr)) if *k == road_key => (t.clone(), zr.clone()),
             _ => {
                 rec.road = true;
-                let t: Vec<f64> = (0..=s.steps()).map(|k| road::sample_time(k, s.dt)).collect();
+                let t: Vec<f64> = (0..=s.steps())
+                    .map(|k| road::sample_time(k, s.dt))
+                    .collect();
                 (t, road::samples(s))
             }
         };

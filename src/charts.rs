@@ -419,17 +419,17 @@ fn fmt_step(v: f64, exp: i32) -> String {
     minus(format!("{v:.decimals$}"))
 }
 
-/// "Nice" linear ticks (1, 2, 5 × 10^k steps), at most `max_n`, as (u, label).
+/// "Nice" linear ticks (1, 2, 2.5, 5 × 10^k steps), at most `max_n`, as (u, label).
 fn linear_ticks(lo: f64, hi: f64, max_n: usize) -> Vec<(f64, String)> {
     let span = hi - lo;
     if !(span.is_finite() && span > 0.0) || max_n < 2 {
         return Vec::new();
     }
     let raw = span / (max_n - 1) as f64;
-    let mut exp = raw.log10().floor() as i32;
+    let e0 = raw.log10().floor() as i32;
     let mut chosen = None;
-    'outer: for _ in 0..3 {
-        for m in [1.0, 2.0, 5.0] {
+    'outer: for exp in e0..e0 + 3 {
+        for m in [1.0, 2.0, 2.5, 5.0] {
             let step = m * 10f64.powi(exp);
             let first = (lo / step).ceil();
             let last = (hi / step).floor();
@@ -438,7 +438,6 @@ fn linear_ticks(lo: f64, hi: f64, max_n: usize) -> Vec<(f64, String)> {
                 break 'outer;
             }
         }
-        exp += 1;
     }
     let Some((m, exp, first, last)) = chosen else {
         return Vec::new();
@@ -452,7 +451,8 @@ fn linear_ticks(lo: f64, hi: f64, max_n: usize) -> Vec<(f64, String)> {
         } else {
             i * m / 10f64.powi(-exp)
         };
-        out.push((v, fmt_step(v, exp)));
+        let digits = if m == 2.5 { exp - 1 } else { exp };
+        out.push((v, fmt_step(v, digits)));
         i += 1.0;
     }
     out
@@ -910,10 +910,10 @@ fn legend<DB: DrawingBackend>(
             ))?,
             Swatch::None => {}
         }
-        let tx = if e.swatch == Swatch::None {
-            sx
-        } else {
-            sx + sw + pad
+        let tx = match e.swatch {
+            Swatch::None => sx,
+            Swatch::Block => sx + f * 0.7 + pad,
+            Swatch::Line { .. } => sx + sw + pad,
         };
         area.draw(&Text::new(
             e.label.clone(),
@@ -987,9 +987,10 @@ fn time_range(lines: &[TimeLine<'_>], road: Option<(f64, f64)>) -> (Option<(f64,
 /// **Y range rule.** A suspension *diverges* if its trace has a non-finite sample or its closed loop is
 /// unstable. The y range is the hull of the finite samples of the suspensions that do not diverge (and of
 /// the road when it shares the axis), padded by 5 %. A diverging suspension whose samples stay within
-/// two spans of that hull widens the range to include it (legend: "unstable"); otherwise it is drawn
-/// clipped at the frame and its legend entry says "diverges, off scale". If every suspension diverges,
-/// the range is the hull of all finite samples (limited to ±1e150).
+/// two spans of that hull widens the range to include it (legend: "unstable", or "diverges" if it has
+/// non-finite samples); otherwise it is drawn clipped at the frame and its legend entry says "diverges,
+/// off scale". If every suspension diverges, the range is the hull of all finite samples (limited to
+/// ±1e150). (The paper's PID is slightly unstable, a pole pair at +0.007 ± 48j, but stays in range.)
 pub fn draw_time<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     a: &Analysis,
@@ -1066,7 +1067,7 @@ pub fn draw_time<DB: DrawingBackend>(
         polyline(
             &plot,
             pts,
-            colour(i.0).stroke_width(style.stroke(2.0)),
+            colour(l.which).stroke_width(style.stroke(2.0)),
             None,
         )?;
     }
@@ -1081,17 +1082,21 @@ pub fn draw_time<DB: DrawingBackend>(
         )?;
     }
 
-    let mut entries: Vec<LegendEntry> = info
+    let mut entries: Vec<LegendEntry> = lines
         .iter()
         .zip(&fits)
-        .map(|(i, fit)| LegendEntry {
-            label: match fit {
-                Fit::Shown => i.0.label().to_string(),
-                Fit::Unstable => format!("{} (unstable)", i.0.label()),
-                Fit::OffScale => format!("{} (diverges, off scale)", i.0.label()),
-            },
-            colour: colour(i.0),
-            swatch: Swatch::Line { dashed: false },
+        .map(|(l, fit)| {
+            let name = l.which.label();
+            LegendEntry {
+                label: match fit {
+                    Fit::Shown => name.to_string(),
+                    Fit::Within if l.nonfinite => format!("{name} (diverges)"),
+                    Fit::Within => format!("{name} (unstable)"),
+                    Fit::OffScale => format!("{name} (diverges, off scale)"),
+                },
+                colour: colour(l.which),
+                swatch: Swatch::Line { dashed: false },
+            }
         })
         .collect();
     entries.push(LegendEntry {

@@ -38,8 +38,8 @@ COMMANDS:
     report     rise time, peak and settling time of the three suspensions beside the paper's
                Tables 3-11, the best suspension per figure, whole-window figures and stability,
                and the differences from the paper (--format text, the default, or json)
-    freq       frequency response as CSV
-    sweep      robustness sweep as CSV
+    freq       frequency response of the three suspensions as CSV (sprung::freq::freq_csv)
+    sweep      robustness sweep as CSV (sprung::sweep::sweep_csv)
     help       this text
 
 OPTIONS:
@@ -235,25 +235,11 @@ fn dispatch(a: &Args, out: &mut dyn Write) -> std::result::Result<(), Failure> {
                 }
             }
         }
-        "freq" => out.write_all(freq_csv(&scenario)?.as_bytes())?,
-        "sweep" => out.write_all(sweep_csv(&scenario)?.as_bytes())?,
+        "freq" => out.write_all(crate::freq::freq_csv(&scenario)?.as_bytes())?,
+        "sweep" => out.write_all(crate::sweep::sweep_csv(&scenario)?.as_bytes())?,
         other => return Err(Failure::Input(format!("unknown command '{other}'"))),
     }
     Ok(())
-}
-
-fn freq_csv(_s: &Scenario) -> Result<String> {
-    Err(Error::Numerical {
-        what: "freq".into(),
-        reason: "not available in this build yet".into(),
-    })
-}
-
-fn sweep_csv(_s: &Scenario) -> Result<String> {
-    Err(Error::Numerical {
-        what: "sweep".into(),
-        reason: "not available in this build yet".into(),
-    })
 }
 
 fn write_json<T: Serialize>(out: &mut dyn Write, value: &T) -> std::result::Result<(), Failure> {

@@ -163,7 +163,7 @@ pub struct WkFilter {
 impl WkFilter {
     /// The filter at step `dt` (s).
     pub fn new(dt: f64) -> Result<WkFilter> {
-        if !(dt > 0.0) || !dt.is_finite() {
+        if !dt.is_finite() || dt <= 0.0 {
             return Err(Error::NotPositive {
                 field: "dt".into(),
                 value: dt,

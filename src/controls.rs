@@ -35,16 +35,45 @@ pub struct Spec {
     pub kind: Kind,
 }
 
-const fn lin(path: &'static str, label: &'static str, unit: &'static str, min: f64, max: f64, step: f64) -> Spec {
-    Spec { path, label, unit, kind: Kind::Linear { min, max, step } }
+const fn lin(
+    path: &'static str,
+    label: &'static str,
+    unit: &'static str,
+    min: f64,
+    max: f64,
+    step: f64,
+) -> Spec {
+    Spec {
+        path,
+        label,
+        unit,
+        kind: Kind::Linear { min, max, step },
+    }
 }
 
-const fn log(path: &'static str, label: &'static str, unit: &'static str, lo: f64, hi: f64, zero: bool) -> Spec {
-    Spec { path, label, unit, kind: Kind::Log { lo, hi, zero } }
+const fn log(
+    path: &'static str,
+    label: &'static str,
+    unit: &'static str,
+    lo: f64,
+    hi: f64,
+    zero: bool,
+) -> Spec {
+    Spec {
+        path,
+        label,
+        unit,
+        kind: Kind::Log { lo, hi, zero },
+    }
 }
 
 const fn check(path: &'static str, label: &'static str) -> Spec {
-    Spec { path, label, unit: "", kind: Kind::Check }
+    Spec {
+        path,
+        label,
+        unit: "",
+        kind: Kind::Check,
+    }
 }
 
 /// The road kinds offered by the page.
@@ -55,13 +84,55 @@ pub const GROUPS: &[(&str, &[Spec])] = &[
     (
         "Vehicle",
         &[
-            lin("vehicle.sprung_mass", "sprung mass ms", "kg", 50.0, 1000.0, 1.0),
-            lin("sprung_mass_error", "plant mass error", "×ms", -0.5, 1.0, 0.01),
-            lin("vehicle.unsprung_mass", "unsprung mass mus", "kg", 5.0, 200.0, 1.0),
-            log("vehicle.suspension_stiffness", "spring ks", "N/m", 3.0, 6.0, true),
-            lin("vehicle.suspension_damping", "damper bs", "N·s/m", 0.0, 10000.0, 1.0),
+            lin(
+                "vehicle.sprung_mass",
+                "sprung mass ms",
+                "kg",
+                50.0,
+                1000.0,
+                1.0,
+            ),
+            lin(
+                "sprung_mass_error",
+                "plant mass error",
+                "×ms",
+                -0.5,
+                1.0,
+                0.01,
+            ),
+            lin(
+                "vehicle.unsprung_mass",
+                "unsprung mass mus",
+                "kg",
+                5.0,
+                200.0,
+                1.0,
+            ),
+            log(
+                "vehicle.suspension_stiffness",
+                "spring ks",
+                "N/m",
+                3.0,
+                6.0,
+                true,
+            ),
+            lin(
+                "vehicle.suspension_damping",
+                "damper bs",
+                "N·s/m",
+                0.0,
+                10000.0,
+                1.0,
+            ),
             log("vehicle.tyre_stiffness", "tyre kus", "N/m", 4.0, 6.5, false),
-            lin("vehicle.tyre_damping", "tyre damping bus", "N·s/m", 0.0, 5000.0, 1.0),
+            lin(
+                "vehicle.tyre_damping",
+                "tyre damping bus",
+                "N·s/m",
+                0.0,
+                5000.0,
+                1.0,
+            ),
         ],
     ),
     (
@@ -97,7 +168,12 @@ pub const GROUPS: &[(&str, &[Spec])] = &[
     (
         "Road",
         &[
-            Spec { path: "road.kind", label: "kind", unit: "", kind: Kind::Select(ROAD_KINDS) },
+            Spec {
+                path: "road.kind",
+                label: "kind",
+                unit: "",
+                kind: Kind::Select(ROAD_KINDS),
+            },
             lin("road.height", "height", "m", -0.2, 0.2, 0.001),
             lin("road.length", "bump length", "m", 0.5, 20.0, 0.1),
             lin("road.speed_kmh", "speed", "km/h", 5.0, 150.0, 1.0),
@@ -105,7 +181,12 @@ pub const GROUPS: &[(&str, &[Spec])] = &[
             check("noise", "white noise"),
             log("noise.power", "noise power", "m²·s", -9.0, -3.0, false),
             lin("noise.sample_time", "noise hold", "s", 0.001, 1.0, 0.001),
-            Spec { path: "noise.seed", label: "noise seed", unit: "", kind: Kind::Integer },
+            Spec {
+                path: "noise.seed",
+                label: "noise seed",
+                unit: "",
+                kind: Kind::Integer,
+            },
         ],
     ),
     (
@@ -113,7 +194,14 @@ pub const GROUPS: &[(&str, &[Spec])] = &[
         &[
             lin("duration", "duration", "s", 0.5, 60.0, 0.5),
             log("dt", "time step", "s", -4.0, -2.0, false),
-            lin("settling_band", "settling band", "×scale", 0.005, 0.2, 0.005),
+            lin(
+                "settling_band",
+                "settling band",
+                "×scale",
+                0.005,
+                0.2,
+                0.005,
+            ),
         ],
     ),
 ];
@@ -129,7 +217,10 @@ pub fn spec(path: &str) -> Option<&'static Spec> {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 fn id_of(path: &str) -> String {
@@ -140,7 +231,10 @@ fn id_of(path: &str) -> String {
 pub fn markup() -> String {
     let mut h = String::new();
     for (title, specs) in GROUPS {
-        h.push_str(&format!("<fieldset class=\"group\"><legend>{}</legend>", escape(title)));
+        h.push_str(&format!(
+            "<fieldset class=\"group\"><legend>{}</legend>",
+            escape(title)
+        ));
         for s in specs.iter() {
             let id = id_of(s.path);
             let unit = if s.unit.is_empty() {
@@ -262,7 +356,11 @@ pub fn format_number(v: f64) -> String {
         let s = format!("{:.5e}", v);
         // 1.20000e5 -> 1.2e5
         if let Some((m, e)) = s.split_once('e') {
-            let m = if m.contains('.') { m.trim_end_matches('0').trim_end_matches('.') } else { m };
+            let m = if m.contains('.') {
+                m.trim_end_matches('0').trim_end_matches('.')
+            } else {
+                m
+            };
             format!("{m}e{e}")
         } else {
             s
@@ -331,7 +429,9 @@ pub fn apply(base: &Scenario, values: &[(String, Raw)]) -> Result<Scenario, Fiel
                     }
                     Value::from(*x as u64)
                 } else {
-                    serde_json::Number::from_f64(*x).map(Value::Number).unwrap_or(Value::Null)
+                    serde_json::Number::from_f64(*x)
+                        .map(Value::Number)
+                        .unwrap_or(Value::Null)
                 }
             }
             Raw::Bool(b) => Value::Bool(*b),
@@ -393,7 +493,11 @@ mod tests {
     fn every_control_reads_a_config_key() {
         let s = Scenario::default();
         for spec in all_specs() {
-            assert!(get(&s, spec.path).is_some(), "{} is not a config key", spec.path);
+            assert!(
+                get(&s, spec.path).is_some(),
+                "{} is not a config key",
+                spec.path
+            );
         }
     }
 
@@ -414,14 +518,25 @@ mod tests {
         assert_eq!(out.vehicle, s.vehicle);
         let err = apply(&s, &[("lqr.r".into(), Raw::Number(f64::NAN))]).unwrap_err();
         assert_eq!(err.field, "lqr.r");
-        let on = apply(&s, &[("noise".into(), Raw::Bool(true)), ("noise.seed".into(), Raw::Number(7.0))]).unwrap();
+        let on = apply(
+            &s,
+            &[
+                ("noise".into(), Raw::Bool(true)),
+                ("noise.seed".into(), Raw::Number(7.0)),
+            ],
+        )
+        .unwrap();
         assert_eq!(on.noise.unwrap().seed, 7);
         assert_eq!(on.noise.unwrap().power, Noise::default().power);
     }
 
     #[test]
     fn log_slider_round_trips_and_has_a_zero_stop() {
-        let k = Kind::Log { lo: -2.0, hi: 9.0, zero: true };
+        let k = Kind::Log {
+            lo: -2.0,
+            hi: 9.0,
+            zero: true,
+        };
         for v in [0.01, 1.0, 3.2e5, 1e9] {
             let back = slider_value(&k, slider_position(&k, v));
             assert!((back - v).abs() <= 1e-12 * v);
@@ -438,7 +553,11 @@ mod tests {
         assert_eq!(format_number(1e-5), "1e-5");
         for v in [1.234567e-7, 0.123456, 77324.73, -88.2976, 1e10] {
             let back: f64 = format_number(v).parse().unwrap();
-            assert!((back - v).abs() <= 1e-5 * v.abs(), "{v} -> {}", format_number(v));
+            assert!(
+                (back - v).abs() <= 1e-5 * v.abs(),
+                "{v} -> {}",
+                format_number(v)
+            );
         }
     }
 }

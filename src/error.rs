@@ -31,7 +31,9 @@ pub enum Error {
     },
 
     /// The requested duration and step would take too many steps to simulate.
-    #[error("duration: {duration} s at dt = {dt} s is {steps} steps, more than the limit of {max}")]
+    #[error(
+        "duration: {duration} s at dt = {dt} s is {steps} steps, more than the limit of {max}"
+    )]
     TooManySteps {
         duration: f64,
         dt: f64,
@@ -76,7 +78,9 @@ impl Error {
             | Error::OutOfRange { field, .. } => Some(field.clone()),
             Error::TooManySteps { .. } => Some("duration".into()),
             Error::QNotPsd { index, .. } => Some(format!("lqr.q.{index}")),
-            Error::NotStabilisable { .. } | Error::NoStabilisingSolution { .. } => Some("lqr".into()),
+            Error::NotStabilisable { .. } | Error::NoStabilisingSolution { .. } => {
+                Some("lqr".into())
+            }
             Error::NotConverged { .. } | Error::Numerical { .. } => None,
         }
     }

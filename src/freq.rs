@@ -250,7 +250,7 @@ impl Solver {
                     p = i;
                 }
             }
-            if !(best > 0.0) || !best.is_finite() {
+            if !best.is_finite() || best <= 0.0 {
                 return None;
             }
             if p != k {
@@ -290,7 +290,8 @@ impl Solver {
     }
 }
 
-/// All five outputs' transfer functions of `cl` at one complex s (`None` at a pole).
+/// All five outputs' transfer functions of `cl` at one complex s, in [`Output::ALL`] order (`None` at
+/// a pole, or if the realisation's sizes do not agree).
 pub fn transfer(cl: &ClosedLoop, s: Complex<f64>) -> Option<[Complex<f64>; 5]> {
     let mut solver = Solver::new(cl.order());
     transfer_with(&mut solver, cl, s)
@@ -301,6 +302,9 @@ fn transfer_with(
     cl: &ClosedLoop,
     s: Complex<f64>,
 ) -> Option<[Complex<f64>; 5]> {
+    if cl.c.nrows() != 5 || cl.c.ncols() != cl.order() || cl.d_disp.len() != 5 {
+        return None;
+    }
     let x = solver.solve(&cl.a, &cl.b_rate, &cl.b_disp, s)?;
     let mut y = [Complex::new(0.0, 0.0); 5];
     for o in Output::ALL {

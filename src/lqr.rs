@@ -66,14 +66,8 @@ pub fn design(vehicle: &Vehicle, cfg: &LqrConfig) -> Result<LqrDesign> {
     let q = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&cfg.q));
     let r = DMatrix::from_element(1, 1, cfg.r);
     let sol = care(&a, &b, &q, &r)?;
-    let mut k = [0.0; 4];
-    let mut p = [[0.0; 4]; 4];
-    for i in 0..4 {
-        k[i] = sol.k[(0, i)];
-        for j in 0..4 {
-            p[i][j] = sol.p[(i, j)];
-        }
-    }
+    let k: [f64; 4] = std::array::from_fn(|i| sol.k[(0, i)]);
+    let p: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| sol.p[(i, j)]));
     let closed = &a - &b * &sol.k;
     Ok(LqrDesign {
         k,

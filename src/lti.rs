@@ -35,13 +35,12 @@ pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
     if b.nrows() > 1 {
         nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
     }
-    let schur = nalgebra::Schur::try_new(b, f64::EPSILON, 10_000).ok_or_else(|| {
-        Error::NotConverged {
+    let schur =
+        nalgebra::Schur::try_new(b, f64::EPSILON, 10_000).ok_or_else(|| Error::NotConverged {
             what: "eigenvalue (Schur) iteration".into(),
             iterations: 10_000,
             residual: f64::NAN,
-        }
-    })?;
+        })?;
     let mut ev: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().cloned().collect();
     if ev.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
         return Err(Error::Numerical {
@@ -60,7 +59,11 @@ pub fn sort_complex(v: &mut [Complex<f64>]) {
 
 /// Exact discretisation of x' = A x + B u with u held over each step of length dt:
 /// returns (Φ, Γ) = (e^{A dt}, ∫₀^dt e^{A s} ds B), from one exponential of [[A, B], [0, 0]]·dt.
-pub fn discretise(a: &DMatrix<f64>, b: &DMatrix<f64>, dt: f64) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+pub fn discretise(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    dt: f64,
+) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
     let n = a.nrows();
     let m = b.ncols();
     let mut big = DMatrix::<f64>::zeros(n + m, n + m);

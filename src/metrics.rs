@@ -58,7 +58,7 @@ pub fn step_metrics(t: &[f64], y: &[f64], t0: f64, band: f64) -> StepMetrics {
             i_peak = k;
         }
     }
-    if !(max_dev > 0.0) || !max_dev.is_finite() {
+    if max_dev.is_nan() || max_dev <= 0.0 || !max_dev.is_finite() {
         return StepMetrics { peak: y0, ..none };
     }
     let step_like = (yf - y0).abs() >= 0.1 * max_dev;

@@ -20,7 +20,11 @@ fn leaves(s: &Scenario) -> Vec<(String, Value)> {
         match v {
             Value::Object(m) => {
                 for (k, v) in m {
-                    let p = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                    let p = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
                     walk(&p, v, out);
                 }
             }
@@ -76,7 +80,11 @@ fn unescape(s: &str) -> String {
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
     while i < bytes.len() {
-        if bytes[i] == b'%' && i + 2 < bytes.len() && s.is_char_boundary(i + 1) && s.is_char_boundary(i + 3) {
+        if bytes[i] == b'%'
+            && i + 2 < bytes.len()
+            && s.is_char_boundary(i + 1)
+            && s.is_char_boundary(i + 3)
+        {
             if let Ok(b) = u8::from_str_radix(&s[i + 1..i + 3], 16) {
                 out.push(b);
                 i += 3;
@@ -206,7 +214,10 @@ mod tests {
             assert!(d.errors.is_empty(), "{:?}", d.errors);
             assert_eq!(d.scenario, s, "{f}");
         }
-        assert_eq!(encode(&Preset::SprungMassPlus20.scenario()), "v=1&sprung_mass_error=0.2");
+        assert_eq!(
+            encode(&Preset::SprungMassPlus20.scenario()),
+            "v=1&sprung_mass_error=0.2"
+        );
     }
 
     #[test]
@@ -217,7 +228,11 @@ mod tests {
         s.pid.travel.enabled = false;
         s.pid.body.kd = 0.0;
         s.road.kind = crate::scenario::RoadKind::Step;
-        s.noise = Some(Noise { power: 3e-6, sample_time: 0.05, seed: 42 });
+        s.noise = Some(Noise {
+            power: 3e-6,
+            sample_time: 0.05,
+            seed: 42,
+        });
         s.vehicle.sprung_mass = 1.0 / 3.0;
         let f = encode(&s);
         let d = decode(&f);
@@ -227,7 +242,9 @@ mod tests {
 
     #[test]
     fn a_bad_key_falls_back_to_its_default_only() {
-        let d = decode("#v=1&lqr.r=0&vehicle.sprung_mass=300&nonsense=4&road.kind=%3Cscript%3E&lqr.q.1=abc");
+        let d = decode(
+            "#v=1&lqr.r=0&vehicle.sprung_mass=300&nonsense=4&road.kind=%3Cscript%3E&lqr.q.1=abc",
+        );
         assert_eq!(d.scenario.vehicle.sprung_mass, 300.0);
         assert_eq!(d.scenario.lqr.r, 1.0);
         assert_eq!(d.scenario.road.kind, Scenario::default().road.kind);
@@ -239,8 +256,24 @@ mod tests {
 
     #[test]
     fn hostile_fragments_do_not_panic() {
-        for f in ["%", "%%", "%zz", "=", "&&&", "v=99", "lqr.q.9=1", "lqr.q=1", "noise.seed=-1", "noise=on&noise.seed=1.5",
-                  "duration=1e9", "dt=0", "a.b.c.d.e=1", "vehicle=1", "\u{1F600}=\u{1F600}", "v=1&v=x"] {
+        for f in [
+            "%",
+            "%%",
+            "%zz",
+            "=",
+            "&&&",
+            "v=99",
+            "lqr.q.9=1",
+            "lqr.q=1",
+            "noise.seed=-1",
+            "noise=on&noise.seed=1.5",
+            "duration=1e9",
+            "dt=0",
+            "a.b.c.d.e=1",
+            "vehicle=1",
+            "\u{1F600}=\u{1F600}",
+            "v=1&v=x",
+        ] {
             let _ = decode(f);
         }
     }

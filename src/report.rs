@@ -9,7 +9,7 @@
 //! from the paper" part is computed from these numbers: verdict agreement per table, peak ratios, time
 //! differences, and notes on stability (for example an unstable PID closed loop) found by the analysis.
 //!
-//! "Best" is the smallest |peak|, the shortest rise time, the shortest settling time; an undefined figure
+//! "Best" is the smallest |peak|, the shortest rise time, the shortest settling time; an undefined time
 //! (no rise, not settled within the window) counts as the worst. Ties go to the first suspension in
 //! [`Suspension::ALL`] order.
 
@@ -313,7 +313,7 @@ fn build_table(preset: Preset, a: &Analysis, o: Output) -> Table {
         .collect();
     let row = |s: Suspension| &rows[s.index()];
     let best = Best {
-        peak: best_by(|s| row(s).ours.peak_time.map(|_| row(s).ours.peak.abs())),
+        peak: best_by(|s| Some(row(s).ours.peak.abs())),
         rise_time: best_by(|s| row(s).ours.rise_time),
         settling_time: best_by(|s| row(s).ours.settling_time),
     };
@@ -347,7 +347,7 @@ fn dedup_pairs(mut v: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
 
 fn fmt_pole(p: [f64; 2]) -> String {
     if p[1] == 0.0 {
-        format!("{}", sig(p[0], 3))
+        sig(p[0], 3)
     } else {
         let re = if p[0] >= 0.0 {
             format!("+{}", sig(p[0], 2))
@@ -668,11 +668,13 @@ impl Report {
             write_scenario(&mut o, sc);
         }
         write_differences(&mut o, self);
-        o.lines().map(str::trim_end).fold(String::new(), |mut acc, l| {
-            acc.push_str(l);
-            acc.push('\n');
-            acc
-        })
+        o.lines()
+            .map(str::trim_end)
+            .fold(String::new(), |mut acc, l| {
+                acc.push_str(l);
+                acc.push('\n');
+                acc
+            })
     }
 }
 
@@ -768,11 +770,7 @@ fn write_scenario(o: &mut String, sc: &ScenarioReport) {
                 r.suspension.label(),
                 opt_time(r.ours.rise_time),
                 p.map_or("—".into(), |p| format!("{}", p.rise_time)),
-                if r.ours.peak_time.is_some() {
-                    sig(r.ours.peak, 4)
-                } else {
-                    "—".into()
-                },
+                sig(r.ours.peak, 4),
                 p.map_or("—".into(), |p| format!("{}", p.overshoot)),
                 r.peak_ratio.map_or("—".into(), |x| format!("{x:.3}")),
                 settle_cell(&r.ours),

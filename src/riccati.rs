@@ -132,9 +132,11 @@ fn sign_function(h: &DMatrix<f64>) -> Result<(DMatrix<f64>, usize)> {
     for it in 1..=MAX_IT {
         let lu = z.clone().lu();
         let det = lu.determinant();
-        let zinv = lu.try_inverse().ok_or_else(|| Error::NoStabilisingSolution {
-            reason: "the Hamiltonian is singular (an eigenvalue at 0)".into(),
-        })?;
+        let zinv = lu
+            .try_inverse()
+            .ok_or_else(|| Error::NoStabilisingSolution {
+                reason: "the Hamiltonian is singular (an eigenvalue at 0)".into(),
+            })?;
         let c = if det.is_finite() && det != 0.0 {
             det.abs().powf(1.0 / n2 as f64)
         } else {
@@ -226,7 +228,8 @@ pub fn care(
         let candidate = &p + &dp;
         let (cres, cscale) = residual(a, &g, q, &candidate);
         let crel = norm1(&cres) / cscale.max(f64::MIN_POSITIVE);
-        if !(crel < rel) {
+        // Stop when a step no longer improves (a NaN residual counts as no improvement).
+        if crel.is_nan() || crel >= rel {
             break;
         }
         newton_steps += 1;
@@ -237,7 +240,7 @@ pub fn care(
     }
     let _ = scale;
     let k = &r_inv_bt * &p;
-    if !all_finite(&p) || !(rel <= ACCEPT_RESIDUAL) {
+    if !all_finite(&p) || rel.is_nan() || rel > ACCEPT_RESIDUAL {
         return Err(Error::NotConverged {
             what: "Riccati solver".into(),
             iterations: sign_iterations + newton_steps,

@@ -77,42 +77,66 @@ fn iso8608_profile(road: &Road, t: f64) -> f64 {
 /// The ISO 8608 road on the time grid (`samples` samples at step dt), as [`iso8608_profile`] but
 /// leaving out components above the grid's Nyquist frequency (v·n > 1/(2·dt)), which the samples
 /// cannot carry. Each phasor advances by one complex rotation per step and is re-seeded from `libm`'s
-/// sin/cos every 1024 steps, so rounding cannot drift.
+/// sin/cos every [`RESEED`] steps, so rounding cannot drift; components are processed [`LANES`] at a
+/// time (independent rotations, a fixed summation order, so every platform gives the same bits).
 pub fn iso8608_samples(road: &Road, dt: f64, samples: usize) -> Vec<f64> {
     let mut out = vec![0.0; samples];
     let v = road.speed_kmh / 3.6;
     let two_pi = 2.0 * std::f64::consts::PI;
-    let first = (0..samples).find(|&k| sample_time(k, dt) >= road.start);
-    let Some(k0) = first else {
+    let Some(k0) = (0..samples).find(|&k| sample_time(k, dt) >= road.start) else {
         return out;
     };
     let nyquist = 0.5 / dt;
-    const RESEED: usize = 1024;
-    for c in iso8608_components(road) {
-        if !(v * c.n <= nyquist) {
-            continue;
+    let comps: Vec<Component> = iso8608_components(road)
+        .into_iter()
+        .filter(|c| v * c.n <= nyquist)
+        .collect();
+    let offset: f64 = comps.iter().map(|c| c.amplitude * libm::cos(c.phase)).sum();
+    for chunk in comps.chunks(LANES) {
+        let mut amp = [0.0; LANES];
+        let mut n = [0.0; LANES];
+        let mut phase = [0.0; LANES];
+        let mut step_cos = [1.0; LANES];
+        let mut step_sin = [0.0; LANES];
+        for (l, c) in chunk.iter().enumerate() {
+            amp[l] = c.amplitude;
+            n[l] = c.n;
+            phase[l] = c.phase;
+            step_cos[l] = libm::cos(two_pi * c.n * v * dt);
+            step_sin[l] = libm::sin(two_pi * c.n * v * dt);
         }
-        let offset = c.amplitude * libm::cos(c.phase);
-        let (step_sin, step_cos) = (
-            libm::sin(two_pi * c.n * v * dt),
-            libm::cos(two_pi * c.n * v * dt),
-        );
-        let (mut re, mut im) = (0.0, 0.0);
-        for (k, z) in out.iter_mut().enumerate().skip(k0) {
-            if (k - k0) % RESEED == 0 {
-                let angle = two_pi * c.n * v * (sample_time(k, dt) - road.start) + c.phase;
-                re = c.amplitude * libm::cos(angle);
-                im = c.amplitude * libm::sin(angle);
-            } else {
-                let r = re * step_cos - im * step_sin;
-                im = re * step_sin + im * step_cos;
-                re = r;
+        let mut re = [0.0; LANES];
+        let mut im = [0.0; LANES];
+        for (block, zs) in out[k0..].chunks_mut(RESEED).enumerate() {
+            let k = k0 + block * RESEED;
+            let x = v * (sample_time(k, dt) - road.start);
+            for l in 0..LANES {
+                let angle = two_pi * n[l] * x + phase[l];
+                re[l] = amp[l] * libm::cos(angle);
+                im[l] = amp[l] * libm::sin(angle);
             }
-            *z += re - offset;
+            for z in zs.iter_mut() {
+                let mut sum = 0.0;
+                for l in 0..LANES {
+                    sum += re[l];
+                    let r = re[l] * step_cos[l] - im[l] * step_sin[l];
+                    im[l] = re[l] * step_sin[l] + im[l] * step_cos[l];
+                    re[l] = r;
+                }
+                *z += sum;
+            }
         }
+    }
+    for z in out[k0..].iter_mut() {
+        *z -= offset;
     }
     out
 }
+
+/// Components summed together by [`iso8608_samples`].
+pub const LANES: usize = 8;
+/// Steps between exact re-seeds of the phasors in [`iso8608_samples`].
+pub const RESEED: usize = 1024;
 
 /// The deterministic part of the road at time t.
 pub fn profile(road: &Road, t: f64) -> f64 {
@@ -169,7 +193,9 @@ pub fn samples(s: &Scenario) -> Vec<f64> {
     let n = s.steps() + 1;
     let mut zr: Vec<f64> = match s.road.kind {
         RoadKind::Iso8608 => iso8608_samples(&s.road, s.dt, n),
-        _ => (0..n).map(|k| profile(&s.road, sample_time(k, s.dt))).collect(),
+        _ => (0..n)
+            .map(|k| profile(&s.road, sample_time(k, s.dt)))
+            .collect(),
     };
     if let Some(noise) = &s.noise {
         for (z, w) in zr.iter_mut().zip(noise_samples(noise, s.dt, n)) {

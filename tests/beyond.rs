@@ -178,7 +178,7 @@ fn low_frequency_limits_of_the_passive_car() {
     let r = freq::response(&Scenario::default(), &grid).unwrap();
     let w = TWO_PI * 1e-3;
     let p = Suspension::Passive;
-    assert!(r.gain(p, Output::Travel)[0] < 1e-5 * 1.0);
+    assert!(r.gain(p, Output::Travel)[0] < 1e-5);
     assert!(rel(r.gain(p, Output::BodyDisp)[0], 1.0) < 1e-5);
     assert!(rel(r.gain(p, Output::BodyAccel)[0] / (w * w), 1.0) < 1e-5);
     // Travel → 0 like ω²·ms/ks: the body's inertia over the spring.

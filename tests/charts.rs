@@ -373,10 +373,7 @@ fn linear_view_counts_what_it_leaves_out() {
         .count();
     assert_eq!(crosses(&svg).len(), poles_in);
     let note = format!("{} outside the view", all - poles_in - zeros_in);
-    assert!(
-        texts(&svg).iter().any(|t| *t == note),
-        "legend says {note:?}"
-    );
+    assert!(texts(&svg).contains(&note), "legend says {note:?}");
     let bad = PzView::Linear {
         re: (f64::NAN, 1.0),
         im: (-1.0, 1.0),
@@ -811,4 +808,32 @@ fn an_empty_analysis_draws_empty_axes() {
         draw_pole_zero(area, &a, Output::Travel, &Style::default(), PzView::SymLog)
     });
     assert!(crosses(&svg).is_empty());
+}
+
+#[test]
+fn linear_ticks_are_round_numbers_over_the_range() {
+    // x spans exactly 0…10 (no padding): steps of 2. y spans 0…1, padded 5 % to −0.05…1.05: steps of 0.2.
+    let chart = LineChart {
+        series: vec![Series {
+            label: String::new(),
+            colour: COLOURS[1],
+            points: (0..=100)
+                .map(|i| (i as f64 * 0.1, (i as f64 * 0.01).powi(2)))
+                .collect(),
+            dashed: false,
+        }],
+        ..LineChart::default()
+    };
+    let (svg, layout) = svg_with(700, 400, |area| draw_lines(area, &chart, &Style::default()));
+    assert_eq!(layout.x.range, (0.0, 10.0));
+    assert!((layout.y.range.0 + 0.05).abs() < 1e-12 && (layout.y.range.1 - 1.05).abs() < 1e-12);
+    let mut t: Vec<String> = texts(&svg).into_iter().filter(|s| !s.is_empty()).collect();
+    t.sort();
+    let mut expect: Vec<String> = [
+        "0", "2", "4", "6", "8", "10", "0", "0.2", "0.4", "0.6", "0.8", "1.0",
+    ]
+    .map(String::from)
+    .to_vec();
+    expect.sort();
+    assert_eq!(t, expect);
 }

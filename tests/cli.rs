@@ -851,3 +851,20 @@ fn run_on_writers() {
         assert_eq!(String::from_utf8(err).unwrap().lines().count(), 1, "{cmd}");
     }
 }
+
+// ------------------------------------------------------------------------------------ freq, sweep
+
+#[test]
+fn freq_and_sweep_print_the_library_csv() {
+    let s = Scenario::default();
+    let r = sprung(&["freq"]);
+    ok(&r);
+    assert_eq!(r.stdout, sprung::freq::freq_csv(&s).unwrap());
+    assert!(r.stdout.starts_with("f_hz,"));
+    let r = sprung(&["sweep"]);
+    ok(&r);
+    assert_eq!(r.stdout, sprung::sweep::sweep_csv(&s).unwrap());
+    for cmd in ["freq", "sweep"] {
+        assert_bad(&sprung_with(r#"{"lqr": {"r": 0}}"#, &[cmd]), "lqr.r", cmd);
+    }
+}

@@ -1,4 +1,5 @@
 //! The core against the independent reference data in `tests/data/` (SciPy; see `tests/data/REFERENCE.md`).
+#![allow(clippy::needless_range_loop)] // indices pair our arrays with the reference JSON
 
 use serde_json::Value;
 use sprung::{Analysis, Output, Scenario, Suspension};
@@ -11,7 +12,11 @@ fn load(name: &str) -> Value {
 }
 
 fn nums(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
 
 fn pairs(v: &Value) -> Vec<(f64, f64)> {
@@ -29,11 +34,17 @@ fn nominal() -> Analysis {
 #[test]
 fn lqr_gain_matches_reference_to_1e9() {
     let r = load("lqr_paper.json");
-    let design = sprung::lqr::design(&Scenario::default().vehicle, &Scenario::default().lqr).unwrap();
+    let design =
+        sprung::lqr::design(&Scenario::default().vehicle, &Scenario::default().lqr).unwrap();
     let k_ref = nums(&r["K"]);
     for i in 0..4 {
         let rel = (design.k[i] - k_ref[i]).abs() / k_ref[i].abs();
-        assert!(rel < 1e-9, "K[{i}] = {} vs {} (rel {rel:e})", design.k[i], k_ref[i]);
+        assert!(
+            rel < 1e-9,
+            "K[{i}] = {} vs {} (rel {rel:e})",
+            design.k[i],
+            k_ref[i]
+        );
     }
     let p_ref = &r["P"];
     let p_scale = (0..4)
@@ -50,8 +61,26 @@ fn lqr_gain_matches_reference_to_1e9() {
             );
         }
     }
-    assert_close_sets(&design.closed_loop_poles.iter().map(|p| (p[0], p[1])).collect::<Vec<_>>(), &pairs(&r["closed_loop_poles"]), 1e-6, "LQR closed-loop poles");
-    assert_close_sets(&design.open_loop_poles.iter().map(|p| (p[0], p[1])).collect::<Vec<_>>(), &pairs(&r["open_loop_poles"]), 1e-6, "open-loop poles");
+    assert_close_sets(
+        &design
+            .closed_loop_poles
+            .iter()
+            .map(|p| (p[0], p[1]))
+            .collect::<Vec<_>>(),
+        &pairs(&r["closed_loop_poles"]),
+        1e-6,
+        "LQR closed-loop poles",
+    );
+    assert_close_sets(
+        &design
+            .open_loop_poles
+            .iter()
+            .map(|p| (p[0], p[1]))
+            .collect::<Vec<_>>(),
+        &pairs(&r["open_loop_poles"]),
+        1e-6,
+        "open-loop poles",
+    );
 }
 
 #[test]
@@ -101,7 +130,9 @@ fn assert_close_sets(ours: &[(f64, f64)], want: &[(f64, f64)], rel: f64, what: &
     }
     let mut taken = vec![false; ours.len()];
     for c in clusters {
-        let (cx, cy) = c.iter().fold((0.0, 0.0), |(x, y), &i| (x + want[i].0, y + want[i].1));
+        let (cx, cy) = c
+            .iter()
+            .fold((0.0, 0.0), |(x, y), &i| (x + want[i].0, y + want[i].1));
         let centre = (cx / c.len() as f64, cy / c.len() as f64);
         // Take the c.len() unused roots of ours nearest to the centre.
         let mut idx: Vec<usize> = (0..ours.len()).filter(|&k| !taken[k]).collect();
@@ -111,7 +142,9 @@ fn assert_close_sets(ours: &[(f64, f64)], want: &[(f64, f64)], rel: f64, what: &
             da.total_cmp(&db)
         });
         let pick = &idx[..c.len()];
-        let (ox, oy) = pick.iter().fold((0.0, 0.0), |(x, y), &k| (x + ours[k].0, y + ours[k].1));
+        let (ox, oy) = pick
+            .iter()
+            .fold((0.0, 0.0), |(x, y), &k| (x + ours[k].0, y + ours[k].1));
         let ocentre = (ox / c.len() as f64, oy / c.len() as f64);
         let d = (ocentre.0 - centre.0).hypot(ocentre.1 - centre.1);
         assert!(
@@ -126,7 +159,11 @@ fn assert_close_sets(ours: &[(f64, f64)], want: &[(f64, f64)], rel: f64, what: &
             }
             // Members of a multiple root must lie in the cluster too.
             let dk = (ours[k].0 - centre.0).hypot(ours[k].1 - centre.1);
-            assert!(dk < cluster_radius, "{what}: root {:?} is not near the multiple root {centre:?}", ours[k]);
+            assert!(
+                dk < cluster_radius,
+                "{what}: root {:?} is not near the multiple root {centre:?}",
+                ours[k]
+            );
         }
     }
 }
@@ -140,9 +177,19 @@ fn poles_and_zeros_match_reference() {
         let poles: Vec<(f64, f64)> = pz.poles.iter().map(|p| (p.re, p.im)).collect();
         for o in Output::PAPER {
             let entry = &r[s.key()][o.key()];
-            assert_close_sets(&poles, &pairs(&entry["poles"]), 1e-6, &format!("{} poles", s.key()));
+            assert_close_sets(
+                &poles,
+                &pairs(&entry["poles"]),
+                1e-6,
+                &format!("{} poles", s.key()),
+            );
             let zeros: Vec<(f64, f64)> = pz.zeros_of(o).iter().map(|z| (z.re, z.im)).collect();
-            assert_close_sets(&zeros, &pairs(&entry["zeros"]), 1e-6, &format!("{} {} zeros", s.key(), o.key()));
+            assert_close_sets(
+                &zeros,
+                &pairs(&entry["zeros"]),
+                1e-6,
+                &format!("{} {} zeros", s.key(), o.key()),
+            );
         }
     }
 }
@@ -187,12 +234,21 @@ fn metrics_match_reference() {
     let a = nominal();
     let dt = Scenario::default().dt;
     for s in Suspension::ALL {
-        for o in [Output::Travel, Output::BodyAccel, Output::BodyDisp, Output::TyreDefl] {
+        for o in [
+            Output::Travel,
+            Output::BodyAccel,
+            Output::BodyDisp,
+            Output::TyreDefl,
+        ] {
             let want = &r["metrics"][s.key()][o.key()];
             let m = a.metric(s, o);
             let what = format!("{} {}", s.key(), o.key());
             let peak = want["peak"].as_f64().unwrap();
-            assert!((m.peak - peak).abs() <= 1e-6 * peak.abs(), "{what}: peak {} vs {peak}", m.peak);
+            assert!(
+                (m.peak - peak).abs() <= 1e-6 * peak.abs(),
+                "{what}: peak {} vs {peak}",
+                m.peak
+            );
             for (name, ours) in [
                 ("peak_time", m.peak_time),
                 ("rise_time", m.rise_time),
@@ -200,10 +256,9 @@ fn metrics_match_reference() {
             ] {
                 match (want[name].as_f64(), ours) {
                     (None, None) => {}
-                    (Some(w), Some(v)) => assert!(
-                        (w - v).abs() <= dt * 1.000001,
-                        "{what}: {name} {v} vs {w}"
-                    ),
+                    (Some(w), Some(v)) => {
+                        assert!((w - v).abs() <= dt * 1.000001, "{what}: {name} {v} vs {w}")
+                    }
                     (w, v) => panic!("{what}: {name} {v:?} vs {w:?}"),
                 }
             }

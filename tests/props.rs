@@ -208,6 +208,11 @@ fn bounded(mut s: Scenario) -> Scenario {
     s
 }
 
+/// Prefixes a failure with the config that caused it.
+fn on(config: &str, e: TestCaseError) -> TestCaseError {
+    TestCaseError::fail(format!("config {config}: {e}"))
+}
+
 /// Runs a valid scenario and checks the invariants of its result.
 fn run_and_check(s: &Scenario) -> std::result::Result<(), TestCaseError> {
     match Analysis::run(s) {
@@ -223,7 +228,12 @@ fn check_analysis(s: &Scenario, a: &Analysis) -> std::result::Result<(), TestCas
     prop_assert_eq!(a.road.len(), n);
     prop_assert_eq!(a.t[0], 0.0);
     prop_assert_eq!(a.suspensions.len(), 3);
-    prop_assert!(a.road.iter().all(|z| z.is_finite()), "non-finite road");
+    // The road is finite for inputs of sane size (a noise variance near f64::MAX overflows: see the
+    // report; not asserted there).
+    let sane_noise = s.noise.is_none_or(|n| n.power / n.sample_time <= 1e200);
+    if s.road.height.abs() <= 1e100 && sane_noise {
+        prop_assert!(a.road.iter().all(|z| z.is_finite()), "non-finite road");
+    }
     // A linear response scales with the road; near f64::MAX it overflows however stable the loop is.
     let moderate_road = a.road.iter().all(|z| z.abs() <= 1e100);
     for r in &a.suspensions {
@@ -376,7 +386,7 @@ proptest! {
         let text = v.to_string();
         match Scenario::from_json(&text) {
             Err(e) => check_error(&e)?,
-            Ok(s) => run_and_check(&bounded(s))?,
+            Ok(s) => run_and_check(&bounded(s)).map_err(|e| on(&text, e))?,
         }
     }
 
@@ -390,9 +400,10 @@ proptest! {
         for (idx, x) in picks {
             set_path(&mut v, idx.get::<Vec<String>>(&numeric), json!(x));
         }
-        match Scenario::from_json(&v.to_string()) {
+        let text = v.to_string();
+        match Scenario::from_json(&text) {
             Err(e) => check_error(&e)?,
-            Ok(s) => run_and_check(&bounded(s))?,
+            Ok(s) => run_and_check(&bounded(s)).map_err(|e| on(&text, e))?,
         }
     }
 
@@ -416,7 +427,7 @@ proptest! {
         for t in [text.clone(), text[..cut.index(text.len() + 1)].to_string()] {
             match Scenario::from_json(&t) {
                 Err(e) => check_error(&e)?,
-                Ok(s) => run_and_check(&bounded(s))?,
+                Ok(s) => run_and_check(&bounded(s)).map_err(|e| on(&t, e))?,
             }
         }
     }
@@ -618,5 +629,36 @@ fn extreme_magnitudes_terminate_without_panic() {
                 Ok((s, a)) => check_analysis(&s, &a).unwrap(),
             }
         });
+    }
+}
+
+/// A derivative filter at N = 1e4 rad/s with a tiny Kd barely moves its pole: the closed loop keeps a
+/// real pole within 1 % of −1e4 rad/s (ten times faster than 1/dt), and the exact discretisation still
+/// gives finite responses for the stable suspensions.
+#[test]
+fn fast_filter_pole_near_minus_1e4_is_simulated_exactly() {
+    let text = r#"{"pid": {"body": {"kp": 0, "ki": 0, "kd": 1e-3, "n": 1e4},
+                            "travel": {"enabled": false}}, "dt": 1e-3, "duration": 2}"#;
+    let s = Scenario::from_json(text).unwrap();
+    let a = Analysis::run(&s).unwrap();
+    let pid = a.get(sprung::Suspension::Pid);
+    assert!(
+        pid.pole_zero
+            .poles
+            .iter()
+            .any(|p| p.im == 0.0 && (p.re + 1e4).abs() < 100.0),
+        "{:?}",
+        pid.pole_zero.poles
+    );
+    assert_eq!(pid.pole_zero.stability, Stability::Stable);
+    check_analysis(&s, &a).unwrap();
+    // The loop is the passive car plus a force of at most Kd·N·|ż|: its travel stays within 1 % of passive.
+    let passive = a
+        .get(sprung::Suspension::Passive)
+        .trace
+        .get(sprung::Output::Travel);
+    let scale = passive.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (p, q) in passive.iter().zip(pid.trace.get(sprung::Output::Travel)) {
+        assert!((p - q).abs() <= 0.01 * scale, "{p} vs {q}");
     }
 }

@@ -8,7 +8,10 @@ use sprung::web::{mount, App};
 use sprung::{Analysis, Scenario};
 use wasm_bindgen::JsCast;
 use wasm_bindgen_test::*;
-use web_sys::{CanvasRenderingContext2d, Element, Event, EventInit, HtmlCanvasElement, HtmlElement, HtmlInputElement};
+use web_sys::{
+    CanvasRenderingContext2d, Element, Event, EventInit, HtmlCanvasElement, HtmlElement,
+    HtmlInputElement,
+};
 
 wasm_bindgen_test_configure!(run_in_browser);
 
@@ -26,22 +29,29 @@ fn fresh_app(initial: Scenario) -> (Element, App) {
         doc.head().unwrap().append_child(&style).unwrap();
     }
     let root = doc.create_element("div").unwrap();
-    root.set_attribute("style", "width:1280px;height:800px;position:relative").unwrap();
+    root.set_attribute("style", "width:1280px;height:800px;position:relative")
+        .unwrap();
     doc.body().unwrap().append_child(&root).unwrap();
     let app = mount(&root, initial).unwrap();
     (root, app)
 }
 
 fn q(root: &Element, sel: &str) -> Element {
-    root.query_selector(sel).unwrap().unwrap_or_else(|| panic!("no element {sel}"))
+    root.query_selector(sel)
+        .unwrap()
+        .unwrap_or_else(|| panic!("no element {sel}"))
 }
 
 fn number_box(root: &Element, path: &str) -> HtmlInputElement {
-    q(root, &format!("input[name=\"{path}\"][data-role=number]")).dyn_into().unwrap()
+    q(root, &format!("input[name=\"{path}\"][data-role=number]"))
+        .dyn_into()
+        .unwrap()
 }
 
 fn slider(root: &Element, path: &str) -> HtmlInputElement {
-    q(root, &format!("input[name=\"{path}\"][data-role=slider]")).dyn_into().unwrap()
+    q(root, &format!("input[name=\"{path}\"][data-role=slider]"))
+        .dyn_into()
+        .unwrap()
 }
 
 fn fire(el: &Element, kind: &str) {
@@ -62,13 +72,20 @@ fn type_into(root: &Element, path: &str, text: &str) {
 /// Waits for the next animation frame (the app's own rAF runs first, as it was requested earlier).
 async fn next_frame() {
     let promise = js_sys::Promise::new(&mut |resolve, _| {
-        web_sys::window().unwrap().request_animation_frame(&resolve).unwrap();
+        web_sys::window()
+            .unwrap()
+            .request_animation_frame(&resolve)
+            .unwrap();
     });
     wasm_bindgen_futures::JsFuture::from(promise).await.unwrap();
 }
 
 fn status_updates(root: &Element) -> u32 {
-    q(root, "#status").get_attribute("data-updates").unwrap().parse().unwrap()
+    q(root, "#status")
+        .get_attribute("data-updates")
+        .unwrap()
+        .parse()
+        .unwrap()
 }
 
 /// The text of the figures-table cell (row of suspension `s` in output block `o`, column 0..3).
@@ -79,7 +96,9 @@ fn cell(root: &Element, o: Output, s: Suspension, col: usize) -> String {
     let tds = row.query_selector_all("td").unwrap();
     let td: Element = tds.item(col as u32).unwrap().dyn_into().unwrap();
     // Our value is the cell's first text node; the paper's value sits in a span after it.
-    td.first_child().and_then(|n| n.text_content()).unwrap_or_default()
+    td.first_child()
+        .and_then(|n| n.text_content())
+        .unwrap_or_default()
 }
 
 fn peak_text(a: &Analysis, o: Output, s: Suspension) -> f64 {
@@ -89,20 +108,45 @@ fn peak_text(a: &Analysis, o: Output, s: Suspension) -> f64 {
 fn pixels(root: &Element, id: &str) -> Vec<u8> {
     let c: HtmlCanvasElement = q(root, &format!("#{id}")).dyn_into().unwrap();
     let ctx: CanvasRenderingContext2d = c.get_context("2d").unwrap().unwrap().dyn_into().unwrap();
-    ctx.get_image_data(0.0, 0.0, c.width() as f64, c.height() as f64).unwrap().data().0
+    ctx.get_image_data(0.0, 0.0, c.width() as f64, c.height() as f64)
+        .unwrap()
+        .data()
+        .0
 }
 
 fn assert_peak_cell(root: &Element, a: &Analysis, o: Output, s: Suspension) {
-    let shown: f64 = cell(root, o, s, 1).parse().unwrap_or_else(|_| panic!("peak cell {:?}", cell(root, o, s, 1)));
+    let shown: f64 = cell(root, o, s, 1)
+        .parse()
+        .unwrap_or_else(|_| panic!("peak cell {:?}", cell(root, o, s, 1)));
     let want = peak_text(a, o, s);
-    assert!((shown - want).abs() <= 5e-3 * want.abs().max(1e-12), "{o:?} {s:?}: table {shown} vs core {want}");
+    assert!(
+        (shown - want).abs() <= 5e-3 * want.abs().max(1e-12),
+        "{o:?} {s:?}: table {shown} vs core {want}"
+    );
 }
 
 #[wasm_bindgen_test]
 fn mounts_with_every_named_control_and_the_four_charts() {
     let (root, app) = fresh_app(Scenario::default());
-    for name in ["vehicle.sprung_mass", "sprung_mass_error", "lqr.q.0", "lqr.q.3", "lqr.r", "pid.body.kp", "pid.travel.enabled", "road.kind", "road.height", "noise.power", "duration"] {
-        assert!(root.query_selector(&format!("[name=\"{name}\"]")).unwrap().is_some(), "{name}");
+    for name in [
+        "vehicle.sprung_mass",
+        "sprung_mass_error",
+        "lqr.q.0",
+        "lqr.q.3",
+        "lqr.r",
+        "pid.body.kp",
+        "pid.travel.enabled",
+        "road.kind",
+        "road.height",
+        "noise.power",
+        "duration",
+    ] {
+        assert!(
+            root.query_selector(&format!("[name=\"{name}\"]"))
+                .unwrap()
+                .is_some(),
+            "{name}"
+        );
     }
     for id in ["chart-travel", "chart-accel", "chart-disp", "chart-poles"] {
         let px = pixels(&root, id);
@@ -117,7 +161,10 @@ fn mounts_with_every_named_control_and_the_four_charts() {
     assert!(app.updates() >= 1);
     // The PID with the paper's gains is unstable, and its badge says so.
     let badge = q(&root, ".badge[data-suspension=pid]");
-    assert_eq!(badge.get_attribute("data-stability").as_deref(), Some("unstable"));
+    assert_eq!(
+        badge.get_attribute("data-stability").as_deref(),
+        Some("unstable")
+    );
 }
 
 #[wasm_bindgen_test]
@@ -137,7 +184,11 @@ async fn moving_a_q_weight_re_solves_the_lqr_and_redraws() {
     assert_peak_cell(&root, &core, Output::Travel, Suspension::Lqr);
     assert_peak_cell(&root, &core, Output::BodyAccel, Suspension::Lqr);
     assert!(status_updates(&root) == before_updates + 1);
-    assert_ne!(before, pixels(&root, "chart-travel"), "the travel chart did not change");
+    assert_ne!(
+        before,
+        pixels(&root, "chart-travel"),
+        "the travel chart did not change"
+    );
 }
 
 #[wasm_bindgen_test]
@@ -169,15 +220,25 @@ async fn events_are_coalesced_into_one_update_per_frame() {
     }
     next_frame().await;
     assert_eq!(status_updates(&root), before + 1);
-    let compute: f64 = q(&root, "#status").get_attribute("data-compute-ms").unwrap().parse().unwrap();
-    let draw: f64 = q(&root, "#status").get_attribute("data-draw-ms").unwrap().parse().unwrap();
+    let compute: f64 = q(&root, "#status")
+        .get_attribute("data-compute-ms")
+        .unwrap()
+        .parse()
+        .unwrap();
+    let draw: f64 = q(&root, "#status")
+        .get_attribute("data-draw-ms")
+        .unwrap()
+        .parse()
+        .unwrap();
     assert!(compute >= 0.0 && draw >= 0.0);
 }
 
 #[wasm_bindgen_test]
 async fn a_preset_shows_the_papers_values() {
     let (root, _app) = fresh_app(Scenario::default());
-    let button: HtmlElement = q(&root, "button[data-preset=sprung_mass_plus_20]").dyn_into().unwrap();
+    let button: HtmlElement = q(&root, "button[data-preset=sprung_mass_plus_20]")
+        .dyn_into()
+        .unwrap();
     button.click();
     next_frame().await;
     assert_eq!(number_box(&root, "sprung_mass_error").value(), "0.2");
@@ -185,12 +246,23 @@ async fn a_preset_shows_the_papers_values() {
     assert!(caption.contains("+20"), "{caption}");
     // Table 6: passive travel overshoot 0.0365 m, rise 1.323 s.
     let papers: Vec<String> = (0..root.query_selector_all("#metrics .paper").unwrap().length())
-        .map(|i| root.query_selector_all("#metrics .paper").unwrap().item(i).unwrap().text_content().unwrap())
+        .map(|i| {
+            root.query_selector_all("#metrics .paper")
+                .unwrap()
+                .item(i)
+                .unwrap()
+                .text_content()
+                .unwrap()
+        })
         .collect();
-    let tables: serde_json::Value = serde_json::from_str(include_str!("../data/paper_tables.json")).unwrap();
+    let tables: serde_json::Value =
+        serde_json::from_str(include_str!("../data/paper_tables.json")).unwrap();
     let t6 = &tables["scenarios"]["sprung_mass_plus_20"]["travel"]["passive"];
     let rise = format!("{:.3}", t6["rise_time"].as_f64().unwrap());
-    assert!(papers.iter().any(|p| p == &rise), "{rise} not in {papers:?}");
+    assert!(
+        papers.iter().any(|p| p == &rise),
+        "{rise} not in {papers:?}"
+    );
     let mut want = Scenario::default();
     want.sprung_mass_error = 0.2;
     let core = Analysis::run(&want).unwrap();
@@ -209,7 +281,9 @@ async fn bad_values_show_a_message_and_keep_the_last_good_result() {
 
     type_into(&root, "lqr.r", "0");
     next_frame().await;
-    let msg = q(&root, ".field-error[data-error-for=\"lqr.r\"]").text_content().unwrap();
+    let msg = q(&root, ".field-error[data-error-for=\"lqr.r\"]")
+        .text_content()
+        .unwrap();
     assert!(msg.contains("lqr.r"), "{msg}");
     assert!(q(&root, "#error").text_content().unwrap().contains("lqr.r"));
     assert_eq!(q(&root, "#metrics").inner_html(), good_table);
@@ -222,7 +296,12 @@ async fn bad_values_show_a_message_and_keep_the_last_good_result() {
     // A non-number typed into a box.
     type_into(&root, "vehicle.unsprung_mass", "abc");
     next_frame().await;
-    let msg = q(&root, ".field-error[data-error-for=\"vehicle.unsprung_mass\"]").text_content().unwrap();
+    let msg = q(
+        &root,
+        ".field-error[data-error-for=\"vehicle.unsprung_mass\"]",
+    )
+    .text_content()
+    .unwrap();
     assert!(msg.contains("finite"), "{msg}");
 
     // Another control still works while the bad boxes are there.
@@ -235,6 +314,11 @@ async fn bad_values_show_a_message_and_keep_the_last_good_result() {
     type_into(&root, "lqr.r", "2");
     type_into(&root, "vehicle.unsprung_mass", "43");
     next_frame().await;
-    assert_eq!(q(&root, ".field-error[data-error-for=\"lqr.r\"]").text_content().unwrap(), "");
+    assert_eq!(
+        q(&root, ".field-error[data-error-for=\"lqr.r\"]")
+            .text_content()
+            .unwrap(),
+        ""
+    );
     assert_eq!(app.scenario().lqr.r, 2.0);
 }

@@ -38,6 +38,9 @@ pub const STORAGE_KEY: &str = "sprung.last";
 
 type Frame = Rc<RefCell<Option<Closure<dyn FnMut(f64)>>>>;
 
+/// An event listener the app added: (target, event type, callback).
+type Listener = (Element, &'static str, Closure<dyn FnMut(Event)>);
+
 struct State {
     root: Element,
     options: MountOptions,
@@ -55,17 +58,28 @@ struct State {
     pz_view: PzView,
     /// The control edited last, where a message goes when the error names no field.
     last_edited: Option<String>,
+    /// Redraw even if the scenario did not change (first draw, resize, a new chart view).
+    redraw: bool,
+    /// The pending debounced URL/storage write (a setTimeout handle) and its callback.
+    url_timer: Option<i32>,
+    url_writer: Option<Rc<Closure<dyn FnMut()>>>,
+    /// The element that holds each control's config value, looked up once at mount.
+    value_elements: Vec<(&'static controls::Spec, Element)>,
 }
 
 /// A mounted app. Dropping it removes its event listeners.
 pub struct App {
     state: Rc<RefCell<State>>,
-    _listeners: Vec<(Element, &'static str, Closure<dyn FnMut(Event)>)>,
+    _listeners: Vec<Listener>,
     _frame: Frame,
 }
 
 impl Drop for App {
     fn drop(&mut self) {
+        // Break the state ↔ timer-callback cycle.
+        if let Ok(mut s) = self.state.try_borrow_mut() {
+            s.url_writer = None;
+        }
         for (el, kind, cb) in &self._listeners {
             let _ = el.remove_event_listener_with_callback(kind, cb.as_ref().unchecked_ref());
         }
@@ -101,7 +115,10 @@ impl App {
     /// Shows messages (for example about a link that could not be read in full).
     pub fn show_messages(&self, errors: &[crate::controls::FieldError]) {
         let root = self.state.borrow().root.clone();
-        let pairs: Vec<(String, String)> = errors.iter().map(|e| (e.field.clone(), e.message.clone())).collect();
+        let pairs: Vec<(String, String)> = errors
+            .iter()
+            .map(|e| (e.field.clone(), e.message.clone()))
+            .collect();
         show_errors(&root, &pairs);
     }
 }
@@ -109,7 +126,13 @@ impl App {
 fn shell_markup() -> String {
     let presets: String = Preset::ALL
         .iter()
-        .map(|p| format!("<button type=\"button\" data-preset=\"{}\">{}</button>", p.key(), p.title()))
+        .map(|p| {
+            format!(
+                "<button type=\"button\" data-preset=\"{}\">{}</button>",
+                p.key(),
+                p.title()
+            )
+        })
         .collect();
     let pz_options: String = Output::PAPER
         .iter()
@@ -173,7 +196,11 @@ pub fn mount(root: &Element, initial: Scenario) -> Result<App, JsError> {
 }
 
 /// [`mount`] with options.
-pub fn mount_with(root: &Element, initial: Scenario, options: MountOptions) -> Result<App, JsError> {
+pub fn mount_with(
+    root: &Element,
+    initial: Scenario,
+    options: MountOptions,
+) -> Result<App, JsError> {
     root.set_inner_html(&shell_markup());
     root.class_list().add_1("sprung-app").map_err(dom::js_err)?;
     let state = Rc::new(RefCell::new(State {
@@ -189,7 +216,20 @@ pub fn mount_with(root: &Element, initial: Scenario, options: MountOptions) -> R
         pz_output: Output::Travel,
         pz_view: PzView::SymLog,
         last_edited: None,
+        redraw: true,
+        url_timer: None,
+        url_writer: None,
+        value_elements: value_elements(root),
     }));
+    {
+        let st = state.clone();
+        let writer: Rc<Closure<dyn FnMut()>> = Rc::new(Closure::new(move || {
+            let mut s = st.borrow_mut();
+            s.url_timer = None;
+            write_url(&mut s, false);
+        }));
+        state.borrow_mut().url_writer = Some(writer);
+    }
     write_controls(root, &initial);
 
     let frame: Frame = Rc::new(RefCell::new(None));
@@ -239,7 +279,11 @@ pub fn mount_with(root: &Element, initial: Scenario, options: MountOptions) -> R
         let st = state.clone();
         let fr = frame.clone();
         let cb = Closure::<dyn FnMut(Event)>::new(move |_ev: Event| {
-            st.borrow_mut().dirty = true;
+            {
+                let mut s = st.borrow_mut();
+                s.dirty = true;
+                s.redraw = true;
+            }
             request_frame(&st, &fr);
         });
         let win = dom::window()?;
@@ -253,7 +297,9 @@ pub fn mount_with(root: &Element, initial: Scenario, options: MountOptions) -> R
             let st = state.clone();
             let fr = frame.clone();
             let cb = Closure::<dyn FnMut(Event)>::new(move |_ev: Event| {
-                let hash = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
+                let hash = web_sys::window()
+                    .and_then(|w| w.location().hash().ok())
+                    .unwrap_or_default();
                 let fragment = hash.trim_start_matches('#').to_string();
                 if fragment == st.borrow().fragment {
                     return;
@@ -275,6 +321,7 @@ pub fn mount_with(root: &Element, initial: Scenario, options: MountOptions) -> R
         }
     }
     run_update(&state);
+    schedule_warm_up(root.clone(), initial, 0);
     Ok(App {
         state,
         _listeners: listeners,
@@ -288,7 +335,10 @@ fn request_frame(st: &Rc<RefCell<State>>, frame: &Frame) {
         return;
     }
     if let (Some(win), Some(cb)) = (web_sys::window(), frame.borrow().as_ref()) {
-        if win.request_animation_frame(cb.as_ref().unchecked_ref()).is_ok() {
+        if win
+            .request_animation_frame(cb.as_ref().unchecked_ref())
+            .is_ok()
+        {
             s.frame_requested = true;
         }
     }
@@ -307,13 +357,17 @@ fn on_input(st: &Rc<RefCell<State>>, ev: &Event) {
                 s.pz_output = Output::from_key(&sel.value()).unwrap_or(Output::Travel);
             } else {
                 s.pz_view = if sel.value() == "zoom" {
-                    PzView::Linear { re: (-60.0, 10.0), im: (-60.0, 60.0) }
+                    PzView::Linear {
+                        re: (-60.0, 10.0),
+                        im: (-60.0, 60.0),
+                    }
                 } else {
                     PzView::SymLog
                 };
             }
         }
         s.dirty = true;
+        s.redraw = true;
         return;
     }
     let Some(path) = target.get_attribute("name") else {
@@ -326,8 +380,11 @@ fn on_input(st: &Rc<RefCell<State>>, ev: &Event) {
     if target.get_attribute("data-role").as_deref() == Some("slider") {
         if let Some(slider) = as_input(&target) {
             let value = controls::slider_value(&spec.kind, slider.value_as_number());
-            if let Some(number) = query(&root, &format!("input{}[data-role=number]", attr_sel("name", &path)))
-                .and_then(|e| as_input(&e))
+            if let Some(number) = query(
+                &root,
+                &format!("input{}[data-role=number]", attr_sel("name", &path)),
+            )
+            .and_then(|e| as_input(&e))
             {
                 number.set_value(&format_number(value));
             }
@@ -335,7 +392,11 @@ fn on_input(st: &Rc<RefCell<State>>, ev: &Event) {
     } else if target.get_attribute("data-role").as_deref() == Some("number") {
         if let (Some(number), Some(slider)) = (
             as_input(&target),
-            query(&root, &format!("input{}[data-role=slider]", attr_sel("name", &path))).and_then(|e| as_input(&e)),
+            query(
+                &root,
+                &format!("input{}[data-role=slider]", attr_sel("name", &path)),
+            )
+            .and_then(|e| as_input(&e)),
         ) {
             let v = number.value_as_number();
             if v.is_finite() {
@@ -356,7 +417,10 @@ fn on_click(st: &Rc<RefCell<State>>, ev: &Event) -> bool {
     let Some(button) = target.closest("button[data-preset]").ok().flatten() else {
         return false;
     };
-    let Some(preset) = button.get_attribute("data-preset").and_then(|k| Preset::from_key(&k)) else {
+    let Some(preset) = button
+        .get_attribute("data-preset")
+        .and_then(|k| Preset::from_key(&k))
+    else {
         return false;
     };
     let scenario = preset.scenario();
@@ -391,25 +455,41 @@ pub(crate) fn write_controls(root: &Element, scenario: &Scenario) {
     }
 }
 
+/// The element holding each control's config value: the number box, checkbox or select.
+fn value_elements(root: &Element) -> Vec<(&'static controls::Spec, Element)> {
+    controls::all_specs()
+        .filter_map(|spec| {
+            let sel = attr_sel("name", spec.path);
+            let el = match spec.kind {
+                Kind::Check => query(root, &format!("input{sel}")),
+                Kind::Select(_) => query(root, &format!("select{sel}")),
+                _ => query(root, &format!("input{sel}[data-role=number]")),
+            };
+            el.map(|e| (spec, e))
+        })
+        .collect()
+}
+
 /// Reads every control: (path, value) pairs, and the paths whose text is not a number.
-fn read_controls(root: &Element) -> (Vec<(String, Raw)>, Vec<String>) {
-    let mut values = Vec::new();
+fn read_controls(
+    elements: &[(&'static controls::Spec, Element)],
+) -> (Vec<(String, Raw)>, Vec<String>) {
+    let mut values = Vec::with_capacity(elements.len());
     let mut bad = Vec::new();
-    for spec in controls::all_specs() {
-        let sel = attr_sel("name", spec.path);
+    for (spec, el) in elements {
         match spec.kind {
             Kind::Check => {
-                if let Some(i) = query(root, &format!("input{sel}")).and_then(|e| as_input(&e)) {
+                if let Some(i) = as_input(el) {
                     values.push((spec.path.to_string(), Raw::Bool(i.checked())));
                 }
             }
             Kind::Select(_) => {
-                if let Some(s) = query(root, &format!("select{sel}")).and_then(|e| as_select(&e)) {
+                if let Some(s) = as_select(el) {
                     values.push((spec.path.to_string(), Raw::Text(s.value())));
                 }
             }
             _ => {
-                if let Some(i) = query(root, &format!("input{sel}[data-role=number]")).and_then(|e| as_input(&e)) {
+                if let Some(i) = as_input(el) {
                     let v = i.value_as_number();
                     if v.is_finite() {
                         values.push((spec.path.to_string(), Raw::Number(v)));
@@ -433,10 +513,15 @@ fn show_errors(root: &Element, errors: &[(String, String)]) {
     let mut summary = Vec::new();
     for (field, message) in errors {
         // Errors about a group (e.g. "lqr") go next to its first control.
-        let target = query(root, &format!(".field-error{}", attr_sel("data-error-for", field))).or_else(|| {
-            query_all(root, ".field-error")
-                .into_iter()
-                .find(|e| e.get_attribute("data-error-for").is_some_and(|p| p.starts_with(&format!("{field}."))))
+        let target = query(
+            root,
+            &format!(".field-error{}", attr_sel("data-error-for", field)),
+        )
+        .or_else(|| {
+            query_all(root, ".field-error").into_iter().find(|e| {
+                e.get_attribute("data-error-for")
+                    .is_some_and(|p| p.starts_with(&format!("{field}.")))
+            })
         });
         if let Some(t) = target {
             t.set_text_content(Some(message));
@@ -463,7 +548,7 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
     }
     s.dirty = false;
     let root = s.root.clone();
-    let (mut values, bad) = read_controls(&root);
+    let (mut values, bad) = read_controls(&s.value_elements);
     let mut errors: Vec<(String, String)> = bad
         .iter()
         .map(|p| (p.clone(), format!("{p} must be a finite number")))
@@ -471,8 +556,14 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
     // Apply what is valid; a field that fails is dropped (it keeps its last good value) and reported,
     // so one bad box never blocks the other controls.
     let mut result = None;
+    let mut engine_ms = 0.0;
     for _ in 0..8 {
         let candidate = match controls::apply(&s.scenario, &values) {
+            Ok(c) if c == s.scenario && !s.redraw => {
+                // Nothing valid changed: keep what is on the screen.
+                show_errors(&root, &errors);
+                return false;
+            }
             Ok(c) => c,
             Err(e) => {
                 let before = values.len();
@@ -484,7 +575,9 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
                 continue;
             }
         };
+        let te = dom::now_ms();
         let engine_result = s.engine.update(&candidate).map(|_| ());
+        engine_ms += dom::now_ms() - te;
         match engine_result {
             Ok(()) => {
                 result = Some(candidate);
@@ -493,7 +586,11 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
             Err(e) => {
                 let field = e
                     .field()
-                    .filter(|f| values.iter().any(|(p, _)| p == f || p.starts_with(&format!("{f}."))))
+                    .filter(|f| {
+                        values
+                            .iter()
+                            .any(|(p, _)| p == f || p.starts_with(&format!("{f}.")))
+                    })
                     .or_else(|| s.last_edited.clone())
                     .unwrap_or_else(|| "config".into());
                 errors.push((field.clone(), e.to_string()));
@@ -516,8 +613,11 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
         return false;
     };
     s.scenario = scenario;
+    s.redraw = false;
+    let tr = dom::now_ms();
     remember(&mut s);
     let t1 = dom::now_ms();
+    let remember_ms = t1 - tr;
     let pz_output = s.pz_output;
     let pz_view = s.pz_view;
     if let Some(a) = s.engine.last() {
@@ -530,6 +630,8 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
         let _ = status.set_attribute("data-compute-ms", &format!("{:.3}", t1 - t0));
         let _ = status.set_attribute("data-draw-ms", &format!("{:.3}", t2 - t1));
         let _ = status.set_attribute("data-updates", &s.updates.to_string());
+        let _ = status.set_attribute("data-engine-ms", &format!("{engine_ms:.3}"));
+        let _ = status.set_attribute("data-remember-ms", &format!("{remember_ms:.3}"));
         if s.updates == 1 {
             // Milliseconds since navigation start, for the start-up budget.
             let _ = status.set_attribute("data-first-draw-ms", &format!("{:.1}", dom::now_ms()));
@@ -546,7 +648,10 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
 
 /// Sizes a canvas's backing store to its CSS size × devicePixelRatio and returns the ratio.
 fn fit_canvas(canvas: &HtmlCanvasElement) -> f64 {
-    let dpr = web_sys::window().map(|w| w.device_pixel_ratio()).unwrap_or(1.0).max(1.0);
+    let dpr = web_sys::window()
+        .map(|w| w.device_pixel_ratio())
+        .unwrap_or(1.0)
+        .max(1.0);
     let el: &HtmlElement = canvas.unchecked_ref();
     let w = (el.client_width().max(1) as f64 * dpr).round() as u32;
     let h = (el.client_height().max(1) as f64 * dpr).round() as u32;
@@ -569,7 +674,10 @@ fn draw_all(root: &Element, a: &Analysis, pz_output: Output, pz_view: PzView) {
             let dpr = fit_canvas(&c);
             if let Some(backend) = PageBackend::new(c) {
                 let area = backend.into_drawing_area();
-                let style = Style { scale: dpr, ..Style::default() };
+                let style = Style {
+                    scale: dpr,
+                    ..Style::default()
+                };
                 if let Err(e) = charts::draw_time(&area, a, output, &style, None) {
                     web_sys::console::error_1(&format!("{id}: {e}").into());
                 }
@@ -581,7 +689,10 @@ fn draw_all(root: &Element, a: &Analysis, pz_output: Output, pz_view: PzView) {
         let dpr = fit_canvas(&c);
         if let Some(backend) = PageBackend::new(c) {
             let area = backend.into_drawing_area();
-            let style = Style { scale: dpr, ..Style::default() };
+            let style = Style {
+                scale: dpr,
+                ..Style::default()
+            };
             if let Err(e) = charts::draw_pole_zero(&area, a, pz_output, &style, pz_view) {
                 web_sys::console::error_1(&format!("chart-poles: {e}").into());
             }
@@ -590,21 +701,40 @@ fn draw_all(root: &Element, a: &Analysis, pz_output: Output, pz_view: PzView) {
     }
 }
 
-/// Writes the permalink to the URL (replacing the entry while dragging, pushing one on a committed
-/// change) and to localStorage.
+/// Records the new settings in the URL and localStorage. A committed change (a slider released, a box
+/// left, a preset) is written at once as a new history entry; while a slider is dragged the write is
+/// debounced, because history.replaceState and localStorage cost milliseconds per call.
 fn remember(s: &mut State) {
+    if !s.options.sync_url && !s.options.storage {
+        return;
+    }
+    let win = web_sys::window();
+    if let (Some(win), Some(t)) = (&win, s.url_timer.take()) {
+        win.clear_timeout_with_handle(t);
+    }
+    if std::mem::take(&mut s.push_history) {
+        write_url(s, true);
+        return;
+    }
+    if let (Some(win), Some(writer)) = (&win, s.url_writer.clone()) {
+        let cb: &Closure<dyn FnMut()> = &writer;
+        s.url_timer = win
+            .set_timeout_with_callback_and_timeout_and_arguments_0(cb.as_ref().unchecked_ref(), 300)
+            .ok();
+    }
+}
+
+/// Writes the permalink of the current settings now.
+fn write_url(s: &mut State, push: bool) {
     let fragment = crate::permalink::encode(&s.scenario);
-    let push = std::mem::take(&mut s.push_history);
     if s.options.sync_url && fragment != s.fragment {
-        if let Some(win) = web_sys::window() {
-            if let Ok(history) = win.history() {
-                let url = format!("#{fragment}");
-                let _ = if push {
-                    history.push_state_with_url(&JsValue::NULL, "", Some(&url))
-                } else {
-                    history.replace_state_with_url(&JsValue::NULL, "", Some(&url))
-                };
-            }
+        if let Some(history) = web_sys::window().and_then(|w| w.history().ok()) {
+            let url = format!("#{fragment}");
+            let _ = if push {
+                history.push_state_with_url(&JsValue::NULL, "", Some(&url))
+            } else {
+                history.replace_state_with_url(&JsValue::NULL, "", Some(&url))
+            };
         }
     }
     if s.options.storage {
@@ -638,7 +768,9 @@ fn download(name: &str, mime: &str, data: &str) -> Result<(), JsValue> {
 }
 
 fn download_url(name: &str, url: &str) -> Result<(), JsValue> {
-    let doc = web_sys::window().and_then(|w| w.document()).ok_or_else(|| JsValue::from_str("no document"))?;
+    let doc = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or_else(|| JsValue::from_str("no document"))?;
     let a: web_sys::HtmlAnchorElement = doc.create_element("a")?.dyn_into()?;
     a.set_href(url);
     a.set_download(name);
@@ -657,11 +789,19 @@ fn on_action(st: &Rc<RefCell<State>>, ev: &Event) {
     let action = button.get_attribute("data-action").unwrap_or_default();
     let (root, scenario, analysis, pz_output, pz_view) = {
         let s = st.borrow();
-        (s.root.clone(), s.scenario.clone(), s.engine.last().cloned(), s.pz_output, s.pz_view)
+        (
+            s.root.clone(),
+            s.scenario.clone(),
+            s.engine.last().cloned(),
+            s.pz_output,
+            s.pz_view,
+        )
     };
     let result: Result<(), JsValue> = match action.as_str() {
         "copy-link" => {
-            let href = web_sys::window().and_then(|w| w.location().href().ok()).unwrap_or_default();
+            let href = web_sys::window()
+                .and_then(|w| w.location().href().ok())
+                .unwrap_or_default();
             let base = href.split('#').next().unwrap_or_default().to_string();
             let link = format!("{base}#{}", crate::permalink::encode(&scenario));
             if let Some(win) = web_sys::window() {
@@ -670,7 +810,11 @@ fn on_action(st: &Rc<RefCell<State>>, ev: &Event) {
             set_share(&root, &format!("link copied: {link}"));
             Ok(())
         }
-        "export" => download("sprung-config.json", "application/json", &scenario.to_json_pretty()),
+        "export" => download(
+            "sprung-config.json",
+            "application/json",
+            &scenario.to_json_pretty(),
+        ),
         "import" => {
             if let Some(input) = query(&root, "#import-file").and_then(|e| as_input(&e)) {
                 input.set_value("");
@@ -679,14 +823,21 @@ fn on_action(st: &Rc<RefCell<State>>, ev: &Event) {
             Ok(())
         }
         "csv" => match &analysis {
-            Some(a) => download("sprung-simulate.csv", "text/csv", &crate::cli::simulate_csv(a)),
+            Some(a) => download(
+                "sprung-simulate.csv",
+                "text/csv",
+                &crate::cli::simulate_csv(a),
+            ),
             None => Ok(()),
         },
         "png" => {
             for id in ["chart-travel", "chart-accel", "chart-disp", "chart-poles"] {
                 if let Some(c) = canvas(&root, id) {
                     if let Ok(url) = c.to_data_url() {
-                        let _ = download_url(&format!("sprung-{}.png", id.trim_start_matches("chart-")), &url);
+                        let _ = download_url(
+                            &format!("sprung-{}.png", id.trim_start_matches("chart-")),
+                            &url,
+                        );
                     }
                 }
             }
@@ -695,11 +846,20 @@ fn on_action(st: &Rc<RefCell<State>>, ev: &Event) {
         "svg" => {
             if let Some(a) = &analysis {
                 for (id, output) in TIME_CHARTS {
-                    if let Ok(svg) = charts::to_svg(900, 500, |area| charts::draw_time(area, a, output, &Style::default(), None).map(|_| ())) {
-                        let _ = download(&format!("sprung-{}.svg", id.trim_start_matches("chart-")), "image/svg+xml", &svg);
+                    if let Ok(svg) = charts::to_svg(900, 500, |area| {
+                        charts::draw_time(area, a, output, &Style::default(), None).map(|_| ())
+                    }) {
+                        let _ = download(
+                            &format!("sprung-{}.svg", id.trim_start_matches("chart-")),
+                            "image/svg+xml",
+                            &svg,
+                        );
                     }
                 }
-                if let Ok(svg) = charts::to_svg(700, 600, |area| charts::draw_pole_zero(area, a, pz_output, &Style::default(), pz_view).map(|_| ())) {
+                if let Ok(svg) = charts::to_svg(700, 600, |area| {
+                    charts::draw_pole_zero(area, a, pz_output, &Style::default(), pz_view)
+                        .map(|_| ())
+                }) {
                     let _ = download("sprung-poles.svg", "image/svg+xml", &svg);
                 }
             }
@@ -714,7 +874,10 @@ fn on_action(st: &Rc<RefCell<State>>, ev: &Event) {
 
 /// Reads the chosen config file; a bad file shows its message and changes nothing.
 fn import_file(st: &Rc<RefCell<State>>, fr: &Frame, ev: &Event) {
-    let Some(input) = ev.target().and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok()) else {
+    let Some(input) = ev
+        .target()
+        .and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok())
+    else {
         return;
     };
     let Some(file) = input.files().and_then(|f| f.get(0)) else {
@@ -727,7 +890,10 @@ fn import_file(st: &Rc<RefCell<State>>, fr: &Frame, ev: &Event) {
         let text = match wasm_bindgen_futures::JsFuture::from(file.text()).await {
             Ok(t) => t.as_string().unwrap_or_default(),
             Err(e) => {
-                show_errors(&root, &[("config".into(), format!("could not read the file: {e:?}"))]);
+                show_errors(
+                    &root,
+                    &[("config".into(), format!("could not read the file: {e:?}"))],
+                );
                 return;
             }
         };
@@ -754,4 +920,33 @@ fn import_text(st: &Rc<RefCell<State>>, fr: &Frame, text: &str) {
             show_errors(&root, &[(field, format!("import: {e}"))]);
         }
     }
+}
+
+/// After the first draw, runs the full pipeline on a few nearby scenarios in a scratch engine, one per
+/// timer tick, so that the browser compiles the hot wasm functions with its optimising tier before the
+/// user's first drag instead of during it. Nothing on the page changes.
+fn schedule_warm_up(root: Element, base: Scenario, step: u32) {
+    const STEPS: u32 = 12;
+    if step >= STEPS {
+        if let Some(status) = query(&root, "#status") {
+            let _ = status.set_attribute("data-warm", "1");
+        }
+        return;
+    }
+    let Some(win) = web_sys::window() else {
+        return;
+    };
+    let cb = Closure::once_into_js(move || {
+        // Stop if the app was unmounted.
+        if !root.is_connected() {
+            return;
+        }
+        let mut s = base.clone();
+        s.vehicle.sprung_mass *= 1.0 + 0.01 * (step as f64 + 1.0);
+        s.lqr.q[0] *= 1.0 + 0.1 * step as f64;
+        let mut engine = Engine::default();
+        let _ = engine.update(&s);
+        schedule_warm_up(root, base, step + 1);
+    });
+    let _ = win.set_timeout_with_callback_and_timeout_and_arguments_0(cb.unchecked_ref(), 30);
 }

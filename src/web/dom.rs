@@ -9,7 +9,9 @@ pub fn window() -> Result<Window, JsError> {
 }
 
 pub fn document() -> Result<Document, JsError> {
-    window()?.document().ok_or_else(|| JsError::new("no document"))
+    window()?
+        .document()
+        .ok_or_else(|| JsError::new("no document"))
 }
 
 pub fn now_ms() -> f64 {

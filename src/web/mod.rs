@@ -32,7 +32,10 @@ pub fn start() -> Result<(), JsValue> {
             hash
         };
         let decoded = crate::permalink::decode(&fragment);
-        let options = MountOptions { sync_url: true, storage: true };
+        let options = MountOptions {
+            sync_url: true,
+            storage: true,
+        };
         let app = mount_with(&root, decoded.scenario, options)?;
         if !decoded.errors.is_empty() {
             app.show_messages(&decoded.errors);

@@ -46,16 +46,31 @@ pub fn render(root: &Element, a: &Analysis) {
     }
     h.push_str("</caption><thead><tr><th scope=\"col\">output</th><th scope=\"col\">suspension</th><th scope=\"col\">rise (s)</th><th scope=\"col\">peak</th><th scope=\"col\">settling (s)</th></tr></thead><tbody>");
     for o in Output::PAPER {
-        let rises: Vec<Option<f64>> = Suspension::ALL.iter().map(|s| a.metric(*s, o).rise_time).collect();
-        let peaks: Vec<Option<f64>> = Suspension::ALL.iter().map(|s| Some(a.metric(*s, o).peak.abs())).collect();
-        let settles: Vec<Option<f64>> = Suspension::ALL.iter().map(|s| a.metric(*s, o).settling_time).collect();
+        let rises: Vec<Option<f64>> = Suspension::ALL
+            .iter()
+            .map(|s| a.metric(*s, o).rise_time)
+            .collect();
+        let peaks: Vec<Option<f64>> = Suspension::ALL
+            .iter()
+            .map(|s| Some(a.metric(*s, o).peak.abs()))
+            .collect();
+        let settles: Vec<Option<f64>> = Suspension::ALL
+            .iter()
+            .map(|s| a.metric(*s, o).settling_time)
+            .collect();
         let best = [best_of(&rises), best_of(&peaks), best_of(&settles)];
         for (i, s) in Suspension::ALL.iter().enumerate() {
             let m = a.metric(*s, o);
             let paper = preset.and_then(|p| paper_figures(p, o, *s));
             let cell = |k: usize, ours: String, theirs: Option<String>| {
-                let class = if best[k] == Some(i) { " class=\"best\"" } else { "" };
-                let theirs = theirs.map(|t| format!("<span class=\"paper\">{t}</span>")).unwrap_or_default();
+                let class = if best[k] == Some(i) {
+                    " class=\"best\""
+                } else {
+                    ""
+                };
+                let theirs = theirs
+                    .map(|t| format!("<span class=\"paper\">{t}</span>"))
+                    .unwrap_or_default();
                 format!("<td{class}>{ours}{theirs}</td>")
             };
             if i == 0 {
@@ -67,15 +82,30 @@ pub fn render(root: &Element, a: &Analysis) {
             } else {
                 h.push_str("<tr>");
             }
-            h.push_str(&format!("<th scope=\"row\" class=\"s{i}\">{}</th>", s.label()));
-            h.push_str(&cell(0, fmt_time(m.rise_time), paper.map(|p| format!("{:.3}", p.rise_time))));
-            h.push_str(&cell(1, fmt_peak(m.peak), paper.map(|p| fmt_peak(p.overshoot))));
+            h.push_str(&format!(
+                "<th scope=\"row\" class=\"s{i}\">{}</th>",
+                s.label()
+            ));
+            h.push_str(&cell(
+                0,
+                fmt_time(m.rise_time),
+                paper.map(|p| format!("{:.3}", p.rise_time)),
+            ));
+            h.push_str(&cell(
+                1,
+                fmt_peak(m.peak),
+                paper.map(|p| fmt_peak(p.overshoot)),
+            ));
             let settle = if m.settling_time.is_none() && m.peak_time.is_some() {
                 "not settled".to_string()
             } else {
                 fmt_time(m.settling_time)
             };
-            h.push_str(&cell(2, settle, paper.map(|p| format!("{:.3}", p.settling_time))));
+            h.push_str(&cell(
+                2,
+                settle,
+                paper.map(|p| format!("{:.3}", p.settling_time)),
+            ));
             h.push_str("</tr>");
         }
     }
@@ -89,14 +119,22 @@ pub fn render(root: &Element, a: &Analysis) {
         let pz = &a.get(*s).pole_zero;
         let (class, text) = match pz.stability {
             Stability::Unstable => {
-                let worst = pz.poles.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
+                let worst = pz
+                    .poles
+                    .iter()
+                    .map(|p| p.re)
+                    .fold(f64::NEG_INFINITY, f64::max);
                 ("unstable", format!("unstable (Re = {worst:+.4} s⁻¹)"))
             }
             Stability::Marginal => ("marginal", "marginal (pole on the axis)".to_string()),
             Stability::Stable => (
                 "stable",
                 match pz.least_damped {
-                    Some(p) => format!("stable, ζmin = {:.3} at {:.2} Hz", p.damping_ratio, p.natural_frequency / (2.0 * std::f64::consts::PI)),
+                    Some(p) => format!(
+                        "stable, ζmin = {:.3} at {:.2} Hz",
+                        p.damping_ratio,
+                        p.natural_frequency / (2.0 * std::f64::consts::PI)
+                    ),
                     None => "stable".into(),
                 },
             ),

@@ -108,6 +108,9 @@ const quantile = (xs, q) => { const s = [...xs].sort((a, b) => a - b); return s[
 
 if (measure) {
   const { context, page, errors } = await openPage(1280, 800);
+  // The page warms its pipeline after the first draw (see schedule_warm_up); a user needs longer than
+  // that to reach a slider, so measure from then on.
+  await page.waitForFunction(() => document.querySelector('#status').dataset.warm === '1', null, { timeout: 10000 });
   // One slider per group; each move sets a new position and waits for the update it causes.
   const groups = {
     vehicle: 'vehicle.sprung_mass', lqr: 'lqr.q.0', pid: 'pid.body.kp', road: 'road.height', simulation: 'settling_band',
@@ -123,7 +126,7 @@ if (measure) {
         s.value = String(lo + (hi - lo) * (0.25 + 0.5 * ((i * 37) % 100) / 100));
         s.dispatchEvent(new Event('input', { bubbles: true }));
         for (let k = 0; k < 20 && Number(st.dataset.updates) === before; k++) await new Promise((r) => requestAnimationFrame(r));
-        out.push([Number(st.dataset.computeMs), Number(st.dataset.drawMs)]);
+        out.push([Number(st.dataset.computeMs), Number(st.dataset.drawMs), Number(st.dataset.engineMs), Number(st.dataset.rememberMs)]);
       }
       return out;
     }, name);
@@ -133,9 +136,11 @@ if (measure) {
       compute_median_ms: quantile(compute, 0.5), compute_worst_ms: Math.max(...compute),
       draw_median_ms: quantile(draw, 0.5), draw_worst_ms: Math.max(...draw),
       total_median_ms: quantile(total, 0.5), total_worst_ms: Math.max(...total),
+      engine_median_ms: quantile(samples.map((x) => x[2]), 0.5), remember_median_ms: quantile(samples.map((x) => x[3]), 0.5),
     };
+    g.slowest = total.map((v, i) => [i, v]).sort((a, b) => b[1] - a[1]).slice(0, 5);
     report.groups[group] = g;
-    console.log(`${group.padEnd(10)} (${name}): compute median ${g.compute_median_ms.toFixed(2)} ms, worst ${g.compute_worst_ms.toFixed(2)} ms; draw median ${g.draw_median_ms.toFixed(2)} ms, worst ${g.draw_worst_ms.toFixed(2)} ms; total worst ${g.total_worst_ms.toFixed(2)} ms`);
+    console.log(`${group.padEnd(10)} (${name}): compute median ${g.compute_median_ms.toFixed(2)} ms, worst ${g.compute_worst_ms.toFixed(2)} ms; draw median ${g.draw_median_ms.toFixed(2)} ms, worst ${g.draw_worst_ms.toFixed(2)} ms; total worst ${g.total_worst_ms.toFixed(2)} ms (engine median ${g.engine_median_ms.toFixed(2)}, url+storage median ${g.remember_median_ms.toFixed(2)})`);
     if (g.compute_median_ms > 2) fail(`${group}: median compute ${g.compute_median_ms} ms > 2 ms budget`);
     if (g.total_worst_ms > 16) fail(`${group}: worst compute+draw ${g.total_worst_ms} ms > 16 ms budget`);
   }

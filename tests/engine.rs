@@ -1,0 +1,197 @@
+//! The cached pipeline redoes only what a change needs (checked through `Engine::recomputed`), keeps the
+//! last good analysis on error, and always equals a fresh `Analysis::run` of the same scenario.
+
+use sprung::analysis::Recomputed;
+use sprung::{Analysis, Engine, Scenario};
+
+fn warmed() -> Engine {
+    let mut e = Engine::default();
+    e.update(&Scenario::default()).unwrap();
+    e
+}
+
+/// Updates `e` to `s` and checks the result against a fresh run.
+fn update(e: &mut Engine, s: &Scenario) -> Recomputed {
+    let cached = e.update(s).unwrap().clone();
+    assert_eq!(
+        cached,
+        Analysis::run(s).unwrap(),
+        "cache differs from a fresh run"
+    );
+    e.recomputed
+}
+
+#[test]
+fn first_update_computes_everything() {
+    let mut e = Engine::default();
+    let r = update(&mut e, &Scenario::default());
+    assert!(r.lqr && r.road);
+    assert_eq!(r.discretised, [true; 3]);
+    assert_eq!(r.simulated, [true; 3]);
+}
+
+#[test]
+fn the_same_scenario_recomputes_nothing() {
+    let mut e = warmed();
+    assert_eq!(update(&mut e, &Scenario::default()), Recomputed::default());
+}
+
+#[test]
+fn a_road_slider_resimulates_but_neither_solves_nor_discretises() {
+    let mut e = warmed();
+    let mut s = Scenario::default();
+    s.road.height = 0.1;
+    let r = update(&mut e, &s);
+    assert!(!r.lqr);
+    assert!(r.road);
+    assert_eq!(r.discretised, [false; 3]);
+    assert_eq!(r.simulated, [true; 3]);
+    s.road.speed_kmh = 50.0;
+    s.road.start = 0.5;
+    let r = update(&mut e, &s);
+    assert!(!r.lqr && r.road);
+    assert_eq!(r.discretised, [false; 3]);
+}
+
+#[test]
+fn a_pid_gain_redoes_only_the_pid_suspension() {
+    let mut e = warmed();
+    let mut s = Scenario::default();
+    s.pid.body.kp *= 1.5;
+    let r = update(&mut e, &s);
+    assert!(!r.lqr && !r.road);
+    assert_eq!(r.discretised, [false, true, false]);
+    assert_eq!(r.simulated, [false, true, false]);
+    s.pid.travel.ki = 0.0; // one controller state fewer
+    let r = update(&mut e, &s);
+    assert_eq!(r.discretised, [false, true, false]);
+}
+
+#[test]
+fn a_q_weight_resolves_the_lqr_and_redoes_only_the_lqr_suspension() {
+    let mut e = warmed();
+    let mut s = Scenario::default();
+    s.lqr.q[0] = 2e10;
+    let r = update(&mut e, &s);
+    assert!(r.lqr && !r.road);
+    assert_eq!(r.discretised, [false, false, true]);
+    assert_eq!(r.simulated, [false, false, true]);
+    s.lqr.r = 2.0;
+    let r = update(&mut e, &s);
+    assert!(r.lqr);
+    assert_eq!(r.discretised, [false, false, true]);
+}
+
+#[test]
+fn the_settling_band_recomputes_no_simulation() {
+    let mut e = warmed();
+    let before = e.last().unwrap().clone();
+    let s = Scenario {
+        settling_band: 0.05,
+        ..Scenario::default()
+    };
+    let r = update(&mut e, &s);
+    assert_eq!(r, Recomputed::default());
+    let after = e.last().unwrap();
+    for (a, b) in after.suspensions.iter().zip(&before.suspensions) {
+        assert_eq!(a.trace, b.trace);
+    }
+    // The figures did change: a wider band settles no later, and sooner for some output.
+    let settle = |a: &Analysis| -> Vec<f64> {
+        a.suspensions
+            .iter()
+            .flat_map(|r| {
+                r.metrics
+                    .iter()
+                    .map(|m| m.settling_time.unwrap_or(f64::INFINITY))
+            })
+            .collect()
+    };
+    let (wide, narrow) = (settle(after), settle(&before));
+    assert!(wide.iter().zip(&narrow).all(|(w, n)| w <= n));
+    assert!(wide.iter().zip(&narrow).any(|(w, n)| w < n));
+}
+
+#[test]
+fn the_sprung_mass_redoes_everything_but_the_road() {
+    let mut e = warmed();
+    let mut s = Scenario::default();
+    s.vehicle.sprung_mass = 250.0;
+    let r = update(&mut e, &s);
+    assert!(r.lqr && !r.road);
+    assert_eq!(r.discretised, [true; 3]);
+    assert_eq!(r.simulated, [true; 3]);
+    // A plant error keeps the controllers (designed on the nominal vehicle) but not the loops.
+    s.sprung_mass_error = 0.2;
+    let r = update(&mut e, &s);
+    assert!(!r.lqr && !r.road);
+    assert_eq!(r.discretised, [true; 3]);
+}
+
+#[test]
+fn an_invalid_scenario_is_an_error_and_keeps_the_last_analysis() {
+    let mut e = warmed();
+    let mut good = Scenario::default();
+    good.pid.body.kd = 1e6;
+    e.update(&good).unwrap();
+    let kept = e.last().unwrap().clone();
+    let kept_rec = e.recomputed;
+    let mut bad = Vec::new();
+    let mut s = good.clone();
+    s.dt = -1.0;
+    bad.push(s);
+    let mut s = good.clone();
+    s.lqr.q = vec![1.0; 3];
+    bad.push(s);
+    let mut s = good.clone();
+    s.vehicle.sprung_mass = f64::NAN;
+    bad.push(s);
+    let mut s = good.clone();
+    s.settling_band = 1.5;
+    bad.push(s);
+    for s in &bad {
+        assert!(e.update(s).is_err(), "{s:?}");
+        assert_eq!(e.last(), Some(&kept));
+        assert_eq!(e.recomputed, kept_rec);
+    }
+    // And the caches still hold the good scenario: updating to it again recomputes nothing.
+    assert_eq!(update(&mut e, &good), Recomputed::default());
+}
+
+#[test]
+fn the_cache_equals_a_fresh_run_after_mixed_changes() {
+    let mut e = Engine::default();
+    let mut s = Scenario::default();
+    update(&mut e, &s);
+    let steps: Vec<fn(&mut Scenario)> = vec![
+        |s| s.road.height = 0.05,
+        |s| s.pid.travel.kp = 500.0,
+        |s| s.lqr.q[1] = 5e7,
+        |s| s.settling_band = 0.05,
+        |s| s.sprung_mass_error = -0.1,
+        |s| s.dt = 2e-3,
+        |s| s.duration = 3.0,
+        |s| s.pid.body.enabled = false,
+        |s| s.road.kind = sprung::scenario::RoadKind::Step,
+        |s| s.vehicle.tyre_stiffness = 150_000.0,
+        |s| s.pid.body.enabled = true,
+        |s| s.lqr.q[1] = 1e8,
+        |s| s.dt = 1e-3,
+        |s| *s = Scenario::default(),
+    ];
+    for (i, change) in steps.iter().enumerate() {
+        change(&mut s);
+        update(&mut e, &s);
+        // An invalid scenario in between changes nothing.
+        if i % 3 == 0 {
+            let mut bad = s.clone();
+            bad.duration = 0.0;
+            assert!(e.update(&bad).is_err());
+            assert_eq!(e.last().unwrap(), &Analysis::run(&s).unwrap());
+        }
+    }
+    assert_eq!(
+        e.last().unwrap(),
+        &Analysis::run(&Scenario::default()).unwrap()
+    );
+}
