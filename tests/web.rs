@@ -263,8 +263,10 @@ async fn a_preset_shows_the_papers_values() {
         papers.iter().any(|p| p == &rise),
         "{rise} not in {papers:?}"
     );
-    let mut want = Scenario::default();
-    want.sprung_mass_error = 0.2;
+    let want = Scenario {
+        sprung_mass_error: 0.2,
+        ..Scenario::default()
+    };
     let core = Analysis::run(&want).unwrap();
     assert_peak_cell(&root, &core, Output::Travel, Suspension::Passive);
 }
