@@ -123,6 +123,17 @@ impl Engine {
 
     /// Validates `s` and brings the analysis up to date. On error nothing cached is lost.
     pub fn update(&mut self, s: &Scenario) -> Result<&Analysis> {
+        let mut job = self.begin(s)?;
+        while !self.step(&mut job) {}
+        Ok(self.finish(job))
+    }
+
+    /// Starts an update: validates `s` and does every step that can fail (the LQR, the discretisations,
+    /// the poles and zeros, the road), none of which is long. The simulations and figures are then done
+    /// by [`Engine::step`], one suspension stage at a time, so that a page can spread a long run over
+    /// several frames and show its progress; [`Engine::finish`] commits the result. Until then
+    /// [`Engine::last`] still holds the previous analysis, and dropping the job changes nothing.
+    pub fn begin(&mut self, s: &Scenario) -> Result<Job> {
         s.validate()?;
         let mut rec = Recomputed::default();
 
@@ -178,30 +189,85 @@ impl Engine {
                 }
             }
         }
+        let wk = WkFilter::new(s.dt)?;
+        Ok(Job {
+            scenario: s.clone(),
+            lqr_key,
+            lqr,
+            road_key,
+            t,
+            zr,
+            slots,
+            wk,
+            traces: vec![None, None, None],
+            comforts: vec![None, None, None],
+            results: Vec::with_capacity(3),
+            stage: 0,
+            rec,
+        })
+    }
 
-        let mut suspensions = Vec::with_capacity(3);
-        let mut wk: Option<WkFilter> = None;
-        for (which, slot) in Suspension::ALL.into_iter().zip(&slots) {
-            let reuse = !rec.road && !rec.discretised[which.index()];
-            let (trace, comfort) = match (&self.last, reuse) {
-                (Some(last), true) => (last.get(which).trace.clone(), last.get(which).comfort),
+    /// Does the next stage of `job` (simulate one suspension, or one suspension's comfort or other
+    /// figures). Returns true when
+    /// nothing is left to do.
+    pub fn step(&mut self, job: &mut Job) -> bool {
+        let stage = job.stage;
+        if stage >= Job::STAGES {
+            return true;
+        }
+        let s = &job.scenario;
+        if stage < 3 {
+            let which = Suspension::ALL[stage];
+            let reuse = !job.rec.road && !job.rec.discretised[stage];
+            let trace = match (&self.last, reuse) {
+                (Some(last), true) => last.get(which).trace.clone(),
                 _ => {
-                    rec.simulated[which.index()] = true;
-                    let trace = slot.discrete.run(&zr);
-                    let filter = match wk.take() {
-                        Some(f) => f,
-                        None => WkFilter::new(s.dt)?,
-                    };
-                    let c = comfort::assess(&t, &trace, &plant, s.road.start, &filter);
-                    wk = Some(filter);
-                    (trace, c)
+                    job.rec.simulated[stage] = true;
+                    job.slots[stage].discrete.run(&job.zr)
                 }
             };
-            let metrics = Output::ALL
-                .iter()
-                .map(|o| step_metrics(&t, trace.get(*o), s.road.start, s.settling_band))
-                .collect();
-            suspensions.push(SuspensionResult {
+            job.traces[stage] = Some(trace);
+        } else if stage < 6 {
+            let i = stage - 3;
+            let which = Suspension::ALL[i];
+            let previous = self.last.as_ref().map(|l| l.get(which));
+            job.comforts[i] = match (previous, &job.traces[i]) {
+                (Some(p), _) if !job.rec.simulated[i] => Some(p.comfort),
+                (_, Some(trace)) => Some(comfort::assess(
+                    &job.t,
+                    trace,
+                    &s.plant_vehicle(),
+                    s.road.start,
+                    &job.wk,
+                )),
+                (_, None) => None,
+            };
+        } else {
+            let i = stage - 6;
+            let which = Suspension::ALL[i];
+            let trace = job.traces[i].take().unwrap_or_default();
+            let comfort = job.comforts[i].take().unwrap_or_else(|| {
+                comfort::assess(&job.t, &trace, &s.plant_vehicle(), s.road.start, &job.wk)
+            });
+            let previous = self.last.as_ref().map(|l| l.get(which));
+            let metrics = match previous {
+                Some(p)
+                    if !job.rec.simulated[i]
+                        && p.metrics.len() == Output::ALL.len()
+                        && self.last.as_ref().is_some_and(|l| {
+                            l.scenario.settling_band == s.settling_band
+                                && l.scenario.road.start == s.road.start
+                        }) =>
+                {
+                    p.metrics.clone()
+                }
+                _ => Output::ALL
+                    .iter()
+                    .map(|o| step_metrics(&job.t, trace.get(*o), s.road.start, s.settling_band))
+                    .collect(),
+            };
+            let slot = &job.slots[i];
+            job.results.push(SuspensionResult {
                 which,
                 closed_loop: slot.closed_loop.clone(),
                 extremes: extremes(&trace),
@@ -211,20 +277,75 @@ impl Engine {
                 comfort,
             });
         }
+        job.stage += 1;
+        job.stage >= Job::STAGES
+    }
 
-        // Commit the caches only now that every stage has succeeded.
+    /// Commits a finished job (running what is left of it first) and returns the new analysis.
+    pub fn finish(&mut self, mut job: Job) -> &Analysis {
+        while !self.step(&mut job) {}
+        let Job {
+            scenario,
+            lqr_key,
+            lqr,
+            road_key,
+            t,
+            zr,
+            slots,
+            results,
+            rec,
+            ..
+        } = job;
         self.lqr = Some((lqr_key, lqr.clone()));
         self.road = Some((road_key, t.clone(), zr.clone()));
         for (i, slot) in slots.into_iter().enumerate() {
             self.loops[i] = Some(slot);
         }
         self.recomputed = rec;
-        Ok(self.last.insert(Analysis {
-            scenario: s.clone(),
+        self.last.insert(Analysis {
+            scenario,
             lqr,
             t,
             road: zr,
-            suspensions,
-        }))
+            suspensions: results,
+        })
+    }
+}
+
+/// An update in progress (see [`Engine::begin`]).
+#[derive(Debug, Clone)]
+pub struct Job {
+    scenario: Scenario,
+    lqr_key: (Vehicle, LqrConfig),
+    lqr: LqrDesign,
+    road_key: RoadKey,
+    t: Vec<f64>,
+    zr: Vec<f64>,
+    slots: Vec<LoopSlot>,
+    wk: WkFilter,
+    traces: Vec<Option<Trace>>,
+    comforts: Vec<Option<comfort::Comfort>>,
+    results: Vec<SuspensionResult>,
+    stage: usize,
+    rec: Recomputed,
+}
+
+impl Job {
+    /// Three simulations, then the comfort figures of each suspension, then its other figures.
+    pub const STAGES: usize = 9;
+
+    /// The scenario being computed.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The fraction done, 0 … 1.
+    pub fn progress(&self) -> f64 {
+        self.stage as f64 / Self::STAGES as f64
+    }
+
+    /// Samples per simulated signal (a measure of how long each stage takes).
+    pub fn samples(&self) -> usize {
+        self.t.len()
     }
 }

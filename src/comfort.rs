@@ -215,7 +215,10 @@ impl WkFilter {
             let v = (u[k + 1] - u[k]) * inv_dt;
             for (i, nx) in next.iter_mut().enumerate() {
                 let row = &self.phi[i * n..(i + 1) * n];
-                *nx = row.iter().zip(&x).map(|(p, x)| p * x).sum::<f64>() + self.gamma[i] * v;
+                let value = row.iter().zip(&x).map(|(p, x)| p * x).sum::<f64>() + self.gamma[i] * v;
+                // A decaying state would otherwise reach subnormal numbers, which cost ~100× per
+                // operation on common CPUs; values this small change no figure.
+                *nx = if value.abs() < 1e-285 { 0.0 } else { value };
             }
             std::mem::swap(&mut x, &mut next);
             x[n - 1] = u[k + 1];

@@ -17,6 +17,7 @@
 //! - [`report`]: our figures beside the paper's Tables 3–11;
 //! - [`freq`], [`comfort`], [`sweep`]: frequency response, ISO 2631 comfort and road holding, robustness;
 //! - [`charts`]: drawing on any plotters backend (canvas on the page, SVG in tests);
+//! - [`views`]: the page's extra views (frequency, robustness, animation) as pure logic;
 //! - [`controls`]: the page's controls as config key paths (pure, so it is tested natively);
 //! - [`permalink`]: a scenario as a compact URL fragment, and back;
 //! - [`cli`]: the `sprung` command line (the binary is a thin wrapper).
@@ -44,11 +45,12 @@ pub mod road;
 pub mod scenario;
 pub mod simulate;
 pub mod sweep;
+pub mod views;
 
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
-pub use analysis::{Analysis, Engine};
+pub use analysis::{Analysis, Engine, Job};
 pub use closed_loop::{Output, Suspension};
 pub use error::{Error, Result};
 pub use scenario::{Preset, Scenario};

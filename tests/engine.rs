@@ -195,3 +195,38 @@ fn the_cache_equals_a_fresh_run_after_mixed_changes() {
         &Analysis::run(&Scenario::default()).unwrap()
     );
 }
+
+/// The staged update (begin / step / finish) gives exactly what `update` gives, reports progress
+/// from 0 to 1 in `Job::STAGES` steps, and leaves the last analysis alone until it is finished.
+#[test]
+fn a_staged_update_equals_a_whole_one_and_commits_only_at_the_end() {
+    use sprung::Job;
+    let base = Scenario::default();
+    let mut engine = Engine::default();
+    engine.update(&base).unwrap();
+    let before = engine.last().unwrap().clone();
+
+    let mut changed = base.clone();
+    changed.road.height = 0.05;
+    let mut job = engine.begin(&changed).unwrap();
+    let mut seen = vec![job.progress()];
+    while !engine.step(&mut job) {
+        seen.push(job.progress());
+        assert_eq!(engine.last().unwrap(), &before, "committed before finish");
+    }
+    seen.push(job.progress());
+    assert_eq!(seen.len(), Job::STAGES + 1);
+    assert!(seen.windows(2).all(|w| w[1] > w[0]));
+    assert_eq!(seen[0], 0.0);
+    assert_eq!(*seen.last().unwrap(), 1.0);
+    let staged = engine.finish(job).clone();
+    assert_eq!(staged, Analysis::run(&changed).unwrap());
+
+    // A job that is dropped half-way changes nothing.
+    let mut other = changed.clone();
+    other.vehicle.sprung_mass = 300.0;
+    let mut job = engine.begin(&other).unwrap();
+    engine.step(&mut job);
+    drop(job);
+    assert_eq!(engine.last().unwrap(), &staged);
+}
