@@ -21,14 +21,22 @@ cargo clippy --all-targets -- -D warnings
 step "cargo clippy (wasm32)"
 cargo clippy --lib --target wasm32-unknown-unknown -- -D warnings
 cargo clippy --target wasm32-unknown-unknown --test web -- -D warnings
+cargo clippy --target wasm32-unknown-unknown --test web_share -- -D warnings
 
 step "native tests"
 cargo test
+
+step "fuzz campaign (release, >= 1e5 cases, bounded time)"
+cargo test --release --test fuzz_campaign -- --nocapture
 
 step "browser tests (wasm-bindgen-test, headless Chromium)"
 export CHROMEDRIVER=${CHROMEDRIVER:-/usr/bin/chromedriver}
 export WASM_BINDGEN_TEST_TIMEOUT=${WASM_BINDGEN_TEST_TIMEOUT:-120}
 cargo test --target wasm32-unknown-unknown --test web
+cargo test --target wasm32-unknown-unknown --test web_share
+
+step "native CLI for the page check (export -> sprung metrics)"
+cargo build --release --bin sprung
 
 step "page-level check (trunk build --release, headless Chromium)"
 scripts/page-check.sh

@@ -2,7 +2,7 @@
 //! returns the exit status, so that tests drive it without a process and the binary stays a thin wrapper.
 //!
 //! Commands: `lqr` (the gain as JSON), `simulate` (the time responses as CSV, see [`simulate_csv`]),
-//! `poles` (poles and zeros as JSON), `report` (our figures beside the paper's, text or JSON), `freq` and
+//! `metrics` (the page's figures table as JSON, see [`metrics_report`]), `poles` (poles and zeros as JSON), `report` (our figures beside the paper's, text or JSON), `freq` and
 //! `sweep` (CSV from [`crate::freq`] and [`crate::sweep`]), `help`.
 //!
 //! Exit status: 0 on success (also when the reader of the output goes away, a broken pipe); 2 on bad
@@ -33,6 +33,9 @@ COMMANDS:
                open_loop_poles as [re, im], relative_residual
     simulate   time responses as CSV: t,road, then <s>_travel,<s>_body_accel,<s>_body_disp,
                <s>_tyre_defl,<s>_force for s = passive, pid, lqr (SI units: m, m/s², N)
+    metrics    the page's figures table as JSON, full precision: {\"<s>\": {\"<o>\": {\"rise_time\",
+               \"peak\", \"settling_time\", \"peak_time\"}, ...}, \"comfort\": {...}} for s = passive, pid,
+               lqr and o = travel, body_accel, body_disp (null: no such figure, e.g. not settled)
     poles      poles and zeros as JSON: {\"<s>\": {\"poles\": [[re, im], ...], \"zeros\": {\"travel\": [...],
                \"body_accel\": [...], \"body_disp\": [...]}, ...}} with damping ratios and stability
     report     rise time, peak and settling time of the three suspensions beside the paper's
@@ -198,10 +201,12 @@ fn dispatch(a: &Args, out: &mut dyn Write) -> std::result::Result<(), Failure> {
     }
     let Some(command) = a.command.as_deref() else {
         return Err(Failure::Input(
-            "missing command: one of lqr, simulate, poles, report, freq, sweep (try 'sprung --help')".into(),
+            "missing command: one of lqr, simulate, metrics, poles, report, freq, sweep (try 'sprung --help')".into(),
         ));
     };
-    const COMMANDS: [&str; 6] = ["lqr", "simulate", "poles", "report", "freq", "sweep"];
+    const COMMANDS: [&str; 7] = [
+        "lqr", "simulate", "metrics", "poles", "report", "freq", "sweep",
+    ];
     if !COMMANDS.contains(&command) {
         return Err(Failure::Input(format!(
             "unknown command '{command}' (try 'sprung --help')"
@@ -224,6 +229,7 @@ fn dispatch(a: &Args, out: &mut dyn Write) -> std::result::Result<(), Failure> {
             write_simulate_csv(&analysis, &mut w)?;
             w.flush()?;
         }
+        "metrics" => write_json(out, &metrics_report(&Analysis::run(&scenario)?))?,
         "poles" => write_json(out, &poles_report(&scenario)?)?,
         "report" => {
             let report = Report::run(&scenario)?;
@@ -302,6 +308,58 @@ pub fn simulate_csv(a: &Analysis) -> String {
     // Writing to a Vec cannot fail.
     let _ = write_simulate_csv(a, &mut buf);
     String::from_utf8(buf).unwrap_or_default()
+}
+
+/// The figures of one output of one suspension, as the page's figures table holds them (its cells'
+/// `data-value`): `None` (JSON `null`) where the figure does not exist.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MetricsEntry {
+    pub rise_time: Option<f64>,
+    /// The signed peak (the largest |value| after the disturbance starts, with its sign).
+    pub peak: f64,
+    pub settling_time: Option<f64>,
+    pub peak_time: Option<f64>,
+}
+
+/// One suspension's row block of `sprung metrics`: the three paper outputs and the comfort figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MetricsSuspension {
+    pub travel: MetricsEntry,
+    pub body_accel: MetricsEntry,
+    pub body_disp: MetricsEntry,
+    pub comfort: crate::comfort::Comfort,
+}
+
+/// `sprung metrics`: the page's figures table for every suspension.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MetricsReport {
+    pub passive: MetricsSuspension,
+    pub pid: MetricsSuspension,
+    pub lqr: MetricsSuspension,
+}
+
+/// The figures table of `a` (what `sprung metrics` prints and the page's `#metrics` cells carry).
+pub fn metrics_report(a: &Analysis) -> MetricsReport {
+    let entry = |s: Suspension, o: Output| {
+        let m = a.metric(s, o);
+        MetricsEntry {
+            rise_time: m.rise_time,
+            peak: m.peak,
+            settling_time: m.settling_time,
+            peak_time: m.peak_time,
+        }
+    };
+    let block = |s: Suspension| MetricsSuspension {
+        travel: entry(s, Output::Travel),
+        body_accel: entry(s, Output::BodyAccel),
+        body_disp: entry(s, Output::BodyDisp),
+        comfort: a.get(s).comfort,
+    };
+    MetricsReport {
+        passive: block(Suspension::Passive),
+        pid: block(Suspension::Pid),
+        lqr: block(Suspension::Lqr),
+    }
 }
 
 /// Poles and zeros of one suspension, as `sprung poles` prints them.

@@ -302,6 +302,20 @@ fn stats(y: &[f64], dt: f64) -> (f64, f64, f64) {
         s4 += v2 * v2;
         peak = peak.max(v.abs());
     }
+    if (!s2.is_finite() || !s4.is_finite()) && peak.is_finite() && peak > 0.0 {
+        // y² or y⁴ overflowed (a response above about 1e77): sum (y / peak)ⁿ instead.
+        let (mut r2, mut r4) = (0.0, 0.0);
+        for v in y {
+            let u = v / peak;
+            r2 += u * u;
+            r4 += u * u * u * u;
+        }
+        return (
+            peak * (r2 / y.len() as f64).sqrt(),
+            peak,
+            peak * (r4 * dt).powf(0.25),
+        );
+    }
     ((s2 / y.len() as f64).sqrt(), peak, (s4 * dt).powf(0.25))
 }
 

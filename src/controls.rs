@@ -77,7 +77,23 @@ const fn check(path: &'static str, label: &'static str) -> Spec {
 }
 
 /// The road kinds offered by the page.
-pub const ROAD_KINDS: &[(&str, &str)] = &[("bump", "1 − cos bump"), ("step", "step")];
+pub const ROAD_KINDS: &[(&str, &str)] = &[
+    ("bump", "1 − cos bump"),
+    ("step", "step"),
+    ("iso8608", "ISO 8608 random road"),
+];
+
+/// The ISO 8608 road classes offered by the page (`road.class`).
+pub const ROAD_CLASSES: &[(&str, &str)] = &[
+    ("A", "A (very good)"),
+    ("B", "B (good)"),
+    ("C", "C (average)"),
+    ("D", "D (poor)"),
+    ("E", "E (very poor)"),
+    ("F", "F"),
+    ("G", "G"),
+    ("H", "H"),
+];
 
 /// The groups of controls, in page order.
 pub const GROUPS: &[(&str, &[Spec])] = &[
@@ -173,6 +189,18 @@ pub const GROUPS: &[(&str, &[Spec])] = &[
                 label: "kind",
                 unit: "",
                 kind: Kind::Select(ROAD_KINDS),
+            },
+            Spec {
+                path: "road.class",
+                label: "ISO 8608 class",
+                unit: "",
+                kind: Kind::Select(ROAD_CLASSES),
+            },
+            Spec {
+                path: "road.seed",
+                label: "road seed",
+                unit: "",
+                kind: Kind::Integer,
             },
             lin("road.height", "height", "m", -0.2, 0.2, 0.001),
             lin("road.length", "bump length", "m", 0.5, 20.0, 0.1),
@@ -528,6 +556,32 @@ mod tests {
         .unwrap();
         assert_eq!(on.noise.unwrap().seed, 7);
         assert_eq!(on.noise.unwrap().power, Noise::default().power);
+    }
+
+    #[test]
+    fn the_iso_8608_road_is_offered_with_its_class_and_seed() {
+        let s = Scenario::default();
+        let out = apply(
+            &s,
+            &[
+                ("road.kind".into(), Raw::Text("iso8608".into())),
+                ("road.class".into(), Raw::Text("E".into())),
+                ("road.seed".into(), Raw::Number(9.0)),
+            ],
+        )
+        .unwrap();
+        assert_eq!(out.road.kind, crate::scenario::RoadKind::Iso8608);
+        assert_eq!(out.road.class, crate::scenario::RoadClass::E);
+        assert_eq!(out.road.seed, 9);
+        assert_eq!(get(&out, "road.class"), Some(Raw::Text("E".into())));
+        // Every class is an option, by its key.
+        for c in crate::scenario::RoadClass::ALL {
+            assert!(ROAD_CLASSES.iter().any(|(k, _)| *k == c.key()));
+        }
+        let m = markup();
+        assert!(m.contains("name=\"road.class\""));
+        assert!(m.contains("<option value=\"iso8608\">"));
+        assert!(m.contains("name=\"road.seed\""));
     }
 
     #[test]

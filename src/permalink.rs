@@ -2,12 +2,16 @@
 //!
 //! The fragment lists only the keys that differ from the defaults, as `key=value` pairs joined by `&`,
 //! with the same key paths as the page's controls and the CLI config (`lqr.q.0=1000000&pid.body.kp=4e5`).
-//! `v` carries the config version; `noise=on` switches the white noise on. Numbers are written in Rust's
-//! shortest round-trip form, so a decoded link reproduces the scenario bit for bit.
+//! `v` carries the config version; `noise=on` switches the white noise on. Numbers are written in the
+//! shortest form that reads back to the same `f64` ([`crate::cli::fmt_number`]: `0.2`, `1e-7`,
+//! `10000000000`), integers (seeds) as integers, so a decoded link reproduces the scenario bit for bit:
+//! `decode(encode(s)).scenario == s` for every valid `s`, whatever the order of the pairs.
 //!
-//! Decoding never fails as a whole: each pair is applied on its own, and a pair whose key is unknown or
-//! whose value is invalid is dropped with a message naming its key, so that key falls back to its default
-//! while the others still apply.
+//! Decoding never fails as a whole: a pair whose key is unknown or whose value cannot be read is dropped
+//! with a message naming its key. If the pairs that remain are valid together, they all apply at once;
+//! otherwise a pair whose value is out of range (alone or together with the others, such as `dt` larger
+//! than `duration`) is dropped too, with the validation message, so that key falls back to its default
+//! while the others still apply. Keys and values are only ever treated as text.
 
 use serde_json::Value;
 
@@ -53,7 +57,7 @@ fn leaves(s: &Scenario) -> Vec<(String, Value)> {
 fn value_text(v: &Value) -> String {
     match v {
         Value::Number(n) => match n.as_f64() {
-            Some(x) if n.is_f64() => format!("{x}"),
+            Some(x) if n.is_f64() => crate::cli::fmt_number(x),
             _ => n.to_string(),
         },
         Value::String(s) => s.clone(),
@@ -129,12 +133,20 @@ pub struct Decoded {
     pub errors: Vec<FieldError>,
 }
 
-fn raw_value(path: &str, text: &str) -> Raw {
-    if path == "noise" {
-        return Raw::Bool(matches!(text, "on" | "true" | "1"));
+/// Reads `text` as on/off (`on`, `true`, `1` / `off`, `false`, `0`).
+fn switch(text: &str) -> Option<bool> {
+    match text {
+        "on" | "true" | "1" => Some(true),
+        "off" | "false" | "0" => Some(false),
+        _ => None,
     }
+}
+
+fn raw_value(path: &str, text: &str) -> Raw {
     match controls::spec(path).map(|s| s.kind) {
-        Some(controls::Kind::Check) => Raw::Bool(matches!(text, "true" | "on" | "1")),
+        Some(controls::Kind::Check) => switch(text)
+            .map(Raw::Bool)
+            .unwrap_or_else(|| Raw::Text(text.to_string())),
         Some(controls::Kind::Select(_)) => Raw::Text(text.to_string()),
         _ => match text.parse::<f64>() {
             Ok(x) => Raw::Number(x),
@@ -144,22 +156,94 @@ fn raw_value(path: &str, text: &str) -> Raw {
     }
 }
 
-/// Reads a fragment (with or without the leading `#`). See the module docs.
+/// Sets the unsigned-integer key `key` (a seed) to `n` exactly (an `f64` would round seeds above 2⁵³).
+/// `None` if `key` is not an unsigned-integer key of `s`.
+fn set_integer(s: &Scenario, key: &str, n: u64) -> Option<Scenario> {
+    let mut v = serde_json::to_value(s).ok()?;
+    let slot = v.pointer_mut(&format!("/{}", key.replace('.', "/")))?;
+    if !slot.is_u64() {
+        return None;
+    }
+    *slot = Value::from(n);
+    Scenario::from_json_unchecked(&v.to_string()).ok()
+}
+
+/// Applies one pair to `s` (types and keys checked, ranges not).
+fn apply_pair(s: &Scenario, key: &str, text: &str) -> Result<Scenario, FieldError> {
+    if key == "noise" {
+        let on = switch(text).ok_or_else(|| FieldError {
+            field: "noise".into(),
+            message: format!("noise must be on or off, got {text:?}"),
+        })?;
+        return controls::apply(s, &[("noise".into(), Raw::Bool(on))]);
+    }
+    if let Ok(n) = text.parse::<u64>() {
+        if let Some(out) = set_integer(s, key, n) {
+            return Ok(out);
+        }
+    }
+    controls::apply(s, &[(key.to_string(), raw_value(key, text))])
+}
+
+/// Applies `pairs` in order to the defaults, each only if it can be read.
+fn apply_all(
+    pairs: &[(String, String)],
+    errors: &mut Vec<FieldError>,
+) -> (Scenario, Vec<(String, String)>) {
+    let mut scenario = Scenario::default();
+    let mut applied = Vec::new();
+    for (key, text) in pairs {
+        if key.starts_with("noise.") && scenario.noise.is_none() {
+            // Settings of a noise that is off: nothing to apply.
+            continue;
+        }
+        match apply_pair(&scenario, key, text) {
+            Ok(candidate) => {
+                scenario = candidate;
+                applied.push((key.clone(), text.clone()));
+            }
+            Err(e) => errors.push(e),
+        }
+    }
+    (scenario, applied)
+}
+
+/// Reads a fragment (with or without the leading `#`). See the module docs. The messages come in the
+/// order of their keys in the fragment.
 pub fn decode(fragment: &str) -> Decoded {
     let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
-    let mut scenario = Scenario::default();
-    let mut errors = Vec::new();
-    // Noise switches first, so that noise.* keys apply to the noise they belong to.
-    let mut pairs: Vec<(String, String)> = fragment
+    let order: Vec<String> = fragment
         .split('&')
         .filter(|p| !p.is_empty())
         .map(|p| {
-            let (k, v) = p.split_once('=').unwrap_or((p, ""));
-            (unescape(k), unescape(v))
+            let k = unescape(p.split_once('=').map_or(p, |(k, _)| k));
+            if k == "v" {
+                "version".to_string()
+            } else {
+                k
+            }
         })
         .collect();
-    pairs.sort_by_key(|(k, _)| if k == "noise" { 0 } else { 1 });
-    for (key, text) in pairs {
+    let mut decoded = decode_unordered(fragment);
+    decoded.errors.sort_by_key(|e| {
+        order
+            .iter()
+            .position(|k| *k == e.field)
+            .unwrap_or(order.len())
+    });
+    decoded
+}
+
+fn decode_unordered(fragment: &str) -> Decoded {
+    let mut errors = Vec::new();
+    let mut pairs: Vec<(String, String)> = Vec::new();
+    for p in fragment.split('&').filter(|p| !p.is_empty()) {
+        let (k, v) = p.split_once('=').unwrap_or((p, ""));
+        let (key, text) = (unescape(k), unescape(v));
+        if key.is_empty() {
+            // "=x" or "=": no key, nothing to apply.
+            continue;
+        }
         if key == "v" || key == "version" {
             match text.parse::<u32>() {
                 Ok(v) if (1..=CONFIG_VERSION).contains(&v) => {}
@@ -170,12 +254,56 @@ pub fn decode(fragment: &str) -> Decoded {
             }
             continue;
         }
-        let raw = raw_value(&key, &text);
+        pairs.push((key, text));
+    }
+    // Noise switches first, so that noise.* keys apply to the noise they belong to.
+    pairs.sort_by_key(|(k, _)| if k == "noise" { 0 } else { 1 });
+
+    // Every readable pair at once: a valid link decodes exactly, whatever its order.
+    let (scenario, mut pairs) = apply_all(&pairs, &mut errors);
+    let mut validation = scenario.validate();
+    if validation.is_ok() {
+        return Decoded { scenario, errors };
+    }
+    // Drop the pairs that validation names, one key at a time.
+    let mut later = Vec::new();
+    while let Err(e) = validation {
+        let field = e.field().unwrap_or_default();
+        let named =
+            |k: &str| !field.is_empty() && (k == field || k.starts_with(&format!("{field}.")));
+        if !pairs.iter().any(|(k, _)| named(k)) {
+            break;
+        }
+        let key = pairs
+            .iter()
+            .rev()
+            .find(|(k, _)| named(k))
+            .map(|(k, _)| k.clone())
+            .unwrap_or_default();
+        pairs.retain(|(k, _)| *k != key);
+        later.push(FieldError {
+            field: key,
+            message: e.to_string(),
+        });
+        let (candidate, remaining) = apply_all(&pairs, &mut Vec::new());
+        pairs = remaining;
+        validation = candidate.validate();
+        if validation.is_ok() {
+            errors.extend(later);
+            return Decoded {
+                scenario: candidate,
+                errors,
+            };
+        }
+    }
+    // A conflict that names no pair of its own: keep each pair only if the result stays valid.
+    errors.extend(later);
+    let mut scenario = Scenario::default();
+    for (key, text) in pairs {
         if key.starts_with("noise.") && scenario.noise.is_none() {
-            // Settings of a noise that is off: nothing to apply.
             continue;
         }
-        match controls::apply(&scenario, &[(key.clone(), raw)]) {
+        match apply_pair(&scenario, &key, &text) {
             Ok(candidate) => match candidate.validate() {
                 Ok(()) => scenario = candidate,
                 Err(e) => errors.push(FieldError {
@@ -183,10 +311,7 @@ pub fn decode(fragment: &str) -> Decoded {
                     message: e.to_string(),
                 }),
             },
-            Err(e) => errors.push(FieldError {
-                field: key.clone(),
-                message: e.message,
-            }),
+            Err(e) => errors.push(e),
         }
     }
     Decoded { scenario, errors }
@@ -252,6 +377,55 @@ mod tests {
         let fields: Vec<&str> = d.errors.iter().map(|e| e.field.as_str()).collect();
         assert_eq!(fields, ["lqr.r", "nonsense", "road.kind", "lqr.q.1"]);
         assert!(d.errors[0].message.contains("lqr.r"));
+    }
+
+    #[test]
+    fn seeds_classes_and_coupled_keys_round_trip() {
+        let mut s = Scenario::default();
+        s.road.kind = crate::scenario::RoadKind::Iso8608;
+        s.road.class = crate::scenario::RoadClass::H;
+        s.road.seed = (1 << 53) + 1;
+        s.noise = Some(Noise {
+            seed: u64::MAX,
+            ..Noise::default()
+        });
+        // Valid together, but not one at a time in the order of the link.
+        s.duration = 2000.0;
+        s.dt = 0.01;
+        let f = encode(&s);
+        let d = decode(&f);
+        assert!(d.errors.is_empty(), "{f}: {:?}", d.errors);
+        assert_eq!(d.scenario, s, "{f}");
+        let d = decode("v=1&duration=0.0005&dt=0.0001");
+        assert!(d.errors.is_empty(), "{:?}", d.errors);
+        assert_eq!((d.scenario.duration, d.scenario.dt), (0.0005, 0.0001));
+        // Tiny and huge numbers are written compactly.
+        s.lqr.r = 1e-300;
+        s.lqr.q[0] = 1e300;
+        let f = encode(&s);
+        assert!(
+            f.contains("lqr.r=1e-300") && f.contains("lqr.q.0=1e300"),
+            "{f}"
+        );
+        assert_eq!(decode(&f).scenario, s);
+    }
+
+    #[test]
+    fn an_out_of_range_pair_falls_back_alone() {
+        // dt > duration names dt: dt falls back, duration and the rest apply.
+        let d = decode("v=1&duration=2000&dt=0.01&lqr.r=-1&vehicle.sprung_mass=300");
+        assert_eq!(d.scenario.duration, 2000.0);
+        assert_eq!(d.scenario.dt, 0.01);
+        assert_eq!(d.scenario.vehicle.sprung_mass, 300.0);
+        assert_eq!(d.scenario.lqr.r, 1.0);
+        let fields: Vec<&str> = d.errors.iter().map(|e| e.field.as_str()).collect();
+        assert_eq!(fields, ["lqr.r"]);
+        let d = decode("duration=1&dt=2&noise=maybe&pid.body.enabled=<b>");
+        assert_eq!(d.scenario.duration, 1.0);
+        assert_eq!(d.scenario.dt, Scenario::default().dt);
+        let fields: Vec<&str> = d.errors.iter().map(|e| e.field.as_str()).collect();
+        assert_eq!(fields, ["dt", "noise", "pid.body.enabled"]);
+        assert!(d.scenario.pid.body.enabled);
     }
 
     #[test]

@@ -5,7 +5,9 @@
 //! ([`Preset::ALL`]) and, per scenario and per output (travel, body acceleration, body displacement),
 //! puts our rise time, peak and settling time of each suspension beside the paper's, names the best
 //! suspension by each figure (ours and the paper's), and summarises every suspension over the whole
-//! window (RMS body acceleration, largest travel, tyre deflection and force, stability). A "differences
+//! window (RMS body acceleration, largest travel, tyre deflection and force, stability, and the ISO 2631-1
+//! comfort and road-holding figures: aw with its label, VDV, the dynamic tyre load coefficient and the
+//! working space). A "differences
 //! from the paper" part is computed from these numbers: verdict agreement per table, peak ratios, time
 //! differences, and notes on stability (for example an unstable PID closed loop) found by the analysis.
 //!
@@ -21,6 +23,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::analysis::Analysis;
 use crate::closed_loop::{Output, Suspension};
+use crate::comfort::Comfort;
 use crate::error::{Error, Result};
 use crate::metrics::StepMetrics;
 use crate::poles::{PoleZero, Stability};
@@ -222,6 +225,9 @@ pub struct SuspensionSummary {
     pub axis_poles: Vec<[f64; 2]>,
     /// A human summary: "ζ = 0.220 (9.63 rad/s)", "unstable: …", "marginal: …".
     pub stability_text: String,
+    /// ISO 2631-1 comfort (aw and its label) and road holding (dynamic tyre load coefficient, working
+    /// space), from [`crate::comfort`].
+    pub comfort: Comfort,
 }
 
 /// One scenario of the report.
@@ -431,6 +437,7 @@ fn summarise(s: Suspension, a: &Analysis) -> SuspensionSummary {
         unstable_poles: unstable,
         axis_poles: axis,
         stability_text,
+        comfort: r.comfort,
     }
 }
 
@@ -808,6 +815,36 @@ fn write_scenario(o: &mut String, sc: &ScenarioReport) {
             s.stability_text
         );
     }
+    let _ = writeln!(o);
+    let _ = writeln!(
+        o,
+        "Comfort and road holding (ISO 2631-1 Wk-weighted RMS body acceleration aw from the disturbance on)"
+    );
+    let _ = writeln!(
+        o,
+        "{:<12}  {:>10}  {:<24} {:>10} {:>10}   {:>15} {:>16}",
+        "suspension",
+        "aw m/s²",
+        "comfort (ISO 2631-1)",
+        "VDV",
+        "crest",
+        "dyn. tyre load",
+        "working space m"
+    );
+    for s in &sc.suspensions {
+        let c = &s.comfort;
+        let _ = writeln!(
+            o,
+            "{:<12}  {:>10}  {:<24} {:>10} {:>10}   {:>15} {:>16}",
+            s.suspension.label(),
+            sig(c.weighted_rms_accel, 4),
+            c.label.text(),
+            sig(c.vdv, 4),
+            sig(c.crest_factor, 3),
+            sig(c.dynamic_tyre_load, 4),
+            sig(c.working_space, 4),
+        );
+    }
 }
 
 fn write_differences(o: &mut String, r: &Report) {
@@ -866,5 +903,38 @@ fn write_differences(o: &mut String, r: &Report) {
     for n in &d.notes {
         let _ = writeln!(o);
         let _ = writeln!(o, "Note: {n}");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_report_has_the_comfort_and_road_holding_figures_of_each_suspension() {
+        let s = apply_preset(&Scenario::default(), Preset::SprungMassPlus20);
+        let a = Analysis::run(&s).unwrap();
+        let r = Report::build(&[(Preset::SprungMassPlus20, &a)]);
+        for (sum, w) in r.scenarios[0].suspensions.iter().zip(Suspension::ALL) {
+            assert_eq!(sum.comfort, a.get(w).comfort);
+        }
+        let text = r.to_text();
+        assert!(text.contains("Comfort and road holding"), "{text}");
+        for w in Suspension::ALL {
+            let c = a.get(w).comfort;
+            let line = text
+                .lines()
+                .filter(|l| l.starts_with(w.label()))
+                .find(|l| l.contains(c.label.text()))
+                .unwrap_or_else(|| panic!("no comfort line for {w:?}"));
+            assert!(line.contains(&sig(c.weighted_rms_accel, 4)), "{line}");
+            assert!(line.contains(&sig(c.dynamic_tyre_load, 4)), "{line}");
+            assert!(line.contains(&sig(c.working_space, 4)), "{line}");
+        }
+        let json: serde_json::Value = serde_json::from_str(&r.to_json().unwrap()).unwrap();
+        let aw = json["scenarios"][0]["suspensions"][2]["comfort"]["weighted_rms_accel"]
+            .as_f64()
+            .unwrap();
+        assert_eq!(aw, a.get(Suspension::Lqr).comfort.weighted_rms_accel);
     }
 }

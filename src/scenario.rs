@@ -470,6 +470,17 @@ impl Scenario {
         if let Some(n) = &self.noise {
             non_negative("noise.power", n.power)?;
             let ts = positive("noise.sample_time", n.sample_time)?;
+            // The generator draws values of variance power / sample_time: it must be a finite number.
+            let variance = n.power / ts;
+            if !variance.is_finite() {
+                return Err(Error::OutOfRange {
+                    field: "noise.power".into(),
+                    value: n.power,
+                    range: format!(
+                        "such that noise.power / noise.sample_time (the variance) is finite, with noise.sample_time = {ts:e} s"
+                    ),
+                });
+            }
             // One Gaussian is drawn per hold interval, so bound their number as the steps are bounded.
             if self.duration / ts > MAX_STEPS as f64 {
                 return Err(Error::OutOfRange {

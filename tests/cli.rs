@@ -868,3 +868,140 @@ fn freq_and_sweep_print_the_library_csv() {
         assert_bad(&sprung_with(r#"{"lqr": {"r": 0}}"#, &[cmd]), "lqr.r", cmd);
     }
 }
+
+// ------------------------------------------------------------------- metrics and exported configs
+
+/// splitmix64, for reproducible random scenarios without a test framework.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        10f64.powf(lo.log10() + (hi.log10() - lo.log10()) * self.unit())
+    }
+}
+
+/// A valid scenario with full-precision values everywhere (at most `max_steps` steps).
+fn random_scenario(r: &mut Rng, max_steps: usize) -> Scenario {
+    use sprung::scenario::{Noise, RoadClass, RoadKind};
+    let mut s = Scenario::default();
+    s.vehicle.sprung_mass = r.log_uniform(50.0, 1000.0);
+    s.vehicle.unsprung_mass = r.log_uniform(5.0, 200.0);
+    s.vehicle.suspension_stiffness = r.log_uniform(1e3, 1e6);
+    s.vehicle.suspension_damping = r.log_uniform(1.0, 1e4);
+    s.vehicle.tyre_stiffness = r.log_uniform(1e4, 1e6);
+    s.vehicle.tyre_damping = if r.unit() < 0.5 {
+        0.0
+    } else {
+        r.log_uniform(1.0, 1e3)
+    };
+    s.sprung_mass_error = r.unit() - 0.5;
+    for q in s.lqr.q.iter_mut() {
+        *q = r.log_uniform(1e-2, 1e11);
+    }
+    s.lqr.r = r.log_uniform(1e-3, 1e3);
+    for l in [&mut s.pid.body, &mut s.pid.travel] {
+        l.enabled = r.unit() < 0.7;
+        l.kp = r.log_uniform(1e-2, 1e6);
+        l.ki = r.log_uniform(1e-2, 1e5);
+        l.kd = r.log_uniform(1e-2, 1e6);
+        l.n = r.log_uniform(1.0, 1e4);
+    }
+    s.road.kind = [RoadKind::Bump, RoadKind::Step, RoadKind::Iso8608][(r.next() % 3) as usize];
+    s.road.class = RoadClass::ALL[(r.next() % 8) as usize];
+    s.road.seed = r.next();
+    s.road.height = 0.2 * (r.unit() - 0.5);
+    s.road.length = r.log_uniform(0.5, 20.0);
+    s.road.speed_kmh = r.log_uniform(5.0, 150.0);
+    s.duration = r.log_uniform(0.5, 5.0);
+    s.road.start = s.duration * r.unit();
+    s.dt = s.duration / (10 + r.next() % (max_steps as u64 - 10)) as f64;
+    s.settling_band = r.log_uniform(0.005, 0.2);
+    if r.unit() < 0.5 {
+        s.noise = Some(Noise {
+            power: r.log_uniform(1e-8, 1e-4),
+            sample_time: r.log_uniform(0.01, 0.5),
+            seed: r.next(),
+        });
+    }
+    s.validate().unwrap();
+    s
+}
+
+#[test]
+fn exported_configs_round_trip_exactly() {
+    // In process: every exported config reads back to the same scenario, bit for bit.
+    let mut r = Rng(2024);
+    for _ in 0..2000 {
+        let s = random_scenario(&mut r, 2000);
+        let text = s.to_json_pretty();
+        assert_eq!(Scenario::from_json(&text).as_ref(), Ok(&s), "{text}");
+    }
+    // Through the binary: `sprung --config` on the exported file computes exactly the library's
+    // figures for the scenario (the same JSON text, every number in round-trip precision).
+    for _ in 0..12 {
+        let s = random_scenario(&mut r, 600);
+        let run = sprung_with(&s.to_json_pretty(), &["metrics"]);
+        ok(&run);
+        let want =
+            serde_json::to_string_pretty(&sprung::cli::metrics_report(&Analysis::run(&s).unwrap()))
+                .unwrap();
+        assert_eq!(run.stdout.trim_end(), want, "{}", s.to_json_pretty());
+        let lqr = sprung_with(&s.to_json_pretty(), &["lqr"]);
+        ok(&lqr);
+        let k: Vec<f64> = serde_json::from_str::<Value>(&lqr.stdout).unwrap()["k"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let design = sprung::lqr::design(&s.vehicle, &s.lqr).unwrap();
+        assert_eq!(k, design.k.to_vec());
+    }
+}
+
+#[test]
+fn metrics_prints_the_figures_table() {
+    let r = sprung(&["metrics"]);
+    ok(&r);
+    let v: Value = serde_json::from_str(&r.stdout).unwrap();
+    let a = Analysis::run(&Scenario::default()).unwrap();
+    use sprung::{Output, Suspension};
+    for s in Suspension::ALL {
+        for o in Output::PAPER {
+            let m = a.metric(s, o);
+            let cell = &v[s.key()][o.key()];
+            let opt = |x: Option<f64>| x.map_or(Value::Null, |x| serde_json::json!(x));
+            assert_eq!(cell["peak"].as_f64(), Some(m.peak), "{s:?} {o:?}");
+            assert_eq!(cell["rise_time"], opt(m.rise_time), "{s:?} {o:?}");
+            assert_eq!(cell["settling_time"], opt(m.settling_time), "{s:?} {o:?}");
+            assert_eq!(cell["peak_time"], opt(m.peak_time), "{s:?} {o:?}");
+        }
+        let c = &v[s.key()]["comfort"];
+        assert_eq!(
+            c["weighted_rms_accel"].as_f64(),
+            Some(a.get(s).comfort.weighted_rms_accel)
+        );
+    }
+    // The paper's nominal bump: the passive suspension's travel peak is Table 3's order of size.
+    assert!(v["passive"]["travel"]["peak"].as_f64().unwrap().abs() > 0.01);
+    assert_bad(
+        &sprung_with(r#"{"dt": 0}"#, &["metrics"]),
+        "dt",
+        "metrics dt",
+    );
+    assert_bad(
+        &sprung(&["metrics", "--format", "json"]),
+        "--format",
+        "format on metrics",
+    );
+}

@@ -324,3 +324,313 @@ async fn bad_values_show_a_message_and_keep_the_last_good_result() {
     );
     assert_eq!(app.scenario().lqr.r, 2.0);
 }
+
+// ------------------------------------------------------------------------------- the extra views
+
+fn click(root: &Element, sel: &str) {
+    let el: HtmlElement = q(root, sel).dyn_into().unwrap();
+    el.click();
+}
+
+async fn frames(n: usize) {
+    for _ in 0..n {
+        next_frame().await;
+    }
+}
+
+fn attr_f64(root: &Element, sel: &str, name: &str) -> f64 {
+    q(root, sel)
+        .get_attribute(name)
+        .unwrap_or_else(|| panic!("{sel} has no {name}"))
+        .parse()
+        .unwrap_or_else(|_| panic!("{sel} {name} is not a number"))
+}
+
+fn assert_close(got: f64, want: f64, rel: f64, what: &str) {
+    assert!(
+        (got - want).abs() <= rel * want.abs().max(1e-300),
+        "{what}: page {got} vs core {want}"
+    );
+}
+
+fn inked(px: &[u8]) -> usize {
+    px.chunks(4)
+        .filter(|p| p[3] != 0 && !(p[0] > 250 && p[1] > 250 && p[2] > 250))
+        .count()
+}
+
+#[wasm_bindgen_test]
+async fn the_frequency_view_shows_the_invariant_point_and_follows_the_vehicle() {
+    let (root, _app) = fresh_app(Scenario::default());
+    let time_before = pixels(&root, "chart-travel");
+    click(&root, ".view-tabs [data-view=freq]");
+    frames(2).await;
+    assert_eq!(
+        q(&root, ".charts").get_attribute("data-view").as_deref(),
+        Some("freq")
+    );
+    let first = pixels(&root, "chart-freq");
+    assert!(inked(&first) > 500, "chart-freq is blank");
+    let v = Scenario::default().plant_vehicle();
+    let ip = (v.tyre_stiffness / v.unsprung_mass).sqrt() / (2.0 * std::f64::consts::PI);
+    assert_close(
+        attr_f64(&root, "#chart-freq", "data-invariant-hz"),
+        ip,
+        1e-12,
+        "invariant Hz",
+    );
+    // Every suspension's body acceleration has the gain kus/ms there.
+    let check_gains = |root: &Element, kus_over_ms: f64| {
+        let gains = q(root, "#chart-freq")
+            .get_attribute("data-invariant-gains")
+            .unwrap();
+        let gains: Vec<f64> = gains.split(',').map(|g| g.parse().unwrap()).collect();
+        assert_eq!(gains.len(), 3);
+        for g in gains {
+            assert_close(g, kus_over_ms, 1e-6, "gain at the invariant point");
+        }
+    };
+    check_gains(&root, v.tyre_stiffness / v.sprung_mass);
+    let modes = sprung::freq::passive_modes(&v).unwrap();
+    assert_close(
+        attr_f64(&root, "#chart-freq", "data-wheel-hop-hz"),
+        modes.wheel_hop.unwrap().natural_hz,
+        1e-12,
+        "wheel hop",
+    );
+    assert_close(
+        attr_f64(&root, "#chart-freq", "data-body-hz"),
+        modes.body.unwrap().natural_hz,
+        1e-12,
+        "body mode",
+    );
+
+    // A heavier wheel moves the invariant point; the hidden time charts are not redrawn meanwhile.
+    let s = slider(&root, "vehicle.unsprung_mass");
+    s.set_value("60");
+    fire(&s, "input");
+    frames(2).await;
+    let moved = pixels(&root, "chart-freq");
+    assert_ne!(first, moved, "chart-freq did not redraw");
+    let ip60 = (1e5f64 / 60.0).sqrt() / (2.0 * std::f64::consts::PI);
+    assert_close(
+        attr_f64(&root, "#chart-freq", "data-invariant-hz"),
+        ip60,
+        1e-12,
+        "invariant Hz, mus = 60",
+    );
+    check_gains(&root, 1e5 / 234.0);
+    assert_eq!(
+        time_before,
+        pixels(&root, "chart-travel"),
+        "a hidden chart was redrawn"
+    );
+
+    // Another output, then small multiples: the chart redraws each time.
+    let sel: web_sys::HtmlSelectElement = q(&root, "#freq-output").dyn_into().unwrap();
+    sel.set_value("travel");
+    fire(&sel, "input");
+    frames(1).await;
+    let travel = pixels(&root, "chart-freq");
+    assert_ne!(travel, moved);
+    assert_eq!(
+        q(&root, "#chart-freq")
+            .get_attribute("data-output")
+            .as_deref(),
+        Some("travel")
+    );
+    sel.set_value("all");
+    fire(&sel, "input");
+    frames(1).await;
+    assert_ne!(travel, pixels(&root, "chart-freq"));
+
+    // Back to the time charts: drawn at once, for the new vehicle.
+    click(&root, ".view-tabs [data-view=time]");
+    frames(1).await;
+    assert_ne!(time_before, pixels(&root, "chart-travel"));
+}
+
+#[wasm_bindgen_test]
+async fn the_robustness_sweep_runs_incrementally_matches_the_core_and_goes_stale() {
+    let (root, app) = fresh_app(Scenario::default());
+    click(&root, ".view-tabs [data-view=robust]");
+    let total = 81.0;
+    let mut seen_partial = false;
+    let wait_done = |root: Element| async move {
+        let mut partial = false;
+        for _ in 0..600 {
+            next_frame().await;
+            let done = attr_f64(&root, "#chart-robust", "data-done");
+            if done < total && done > 0.0 {
+                partial = true;
+            }
+            if done == total {
+                return partial;
+            }
+        }
+        panic!("the sweep did not finish");
+    };
+    seen_partial |= wait_done(root.clone()).await;
+    assert!(seen_partial, "the sweep never showed progress");
+    assert_eq!(
+        attr_f64(&root, "#chart-robust", "data-total"),
+        total,
+        "points"
+    );
+    let check = |root: &Element, a: &Analysis| {
+        let want = sprung::sweep::from_analysis(a, &sprung::sweep::SweepGrid::default()).unwrap();
+        for s in Suspension::ALL {
+            let max = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            assert_close(
+                attr_f64(root, "#chart-robust", &format!("data-max-re-{}", s.key())),
+                max(&want.max_real_part[s.index()]),
+                1e-12,
+                "max Re",
+            );
+            assert_close(
+                attr_f64(root, "#chart-robust", &format!("data-peak-max-{}", s.key())),
+                max(&want.peak_body_disp[s.index()]),
+                1e-12,
+                "peak body displacement",
+            );
+        }
+    };
+    check(&root, &app.analysis().unwrap());
+    let drawn = pixels(&root, "chart-robust");
+    assert!(inked(&drawn) > 500);
+
+    // A new road makes the sweep stale: it restarts and ends on the new numbers.
+    type_into(&root, "road.height", "0.05");
+    next_frame().await;
+    assert!(attr_f64(&root, "#chart-robust", "data-done") < total);
+    wait_done(root.clone()).await;
+    let mut want = Scenario::default();
+    want.road.height = 0.05;
+    assert_eq!(app.scenario(), want);
+    check(&root, &Analysis::run(&want).unwrap());
+    assert_ne!(drawn, pixels(&root, "chart-robust"));
+
+    // The plant's mass error only moves the marker: the sweep stays complete.
+    type_into(&root, "sprung_mass_error", "0.2");
+    next_frame().await;
+    assert_eq!(attr_f64(&root, "#chart-robust", "data-done"), total);
+}
+
+#[wasm_bindgen_test]
+async fn the_animation_plays_scrubs_and_pauses() {
+    let (root, _app) = fresh_app(Scenario::default());
+    click(&root, ".view-tabs [data-view=anim]");
+    frames(2).await;
+    let car0 = pixels(&root, "chart-car");
+    assert!(inked(&car0) > 500, "chart-car is blank");
+    let scrubber: HtmlInputElement = q(&root, "#scrubber").dyn_into().unwrap();
+    assert_eq!(scrubber.max(), "5");
+
+    // Scrub into the bump: the schematic and the cursor overlays redraw, the time charts do not.
+    let chart = pixels(&root, "chart-travel");
+    let cursor0 = pixels(&root, "cursor-travel");
+    scrubber.set_value("1.2");
+    fire(&scrubber, "input");
+    frames(1).await;
+    assert_eq!(
+        q(&root, "#chart-car")
+            .get_attribute("data-sample")
+            .as_deref(),
+        Some("1200")
+    );
+    let car1 = pixels(&root, "chart-car");
+    assert_ne!(car0, car1, "the schematic did not move");
+    let cursor1 = pixels(&root, "cursor-travel");
+    assert_ne!(cursor0, cursor1, "the cursor did not move");
+    assert!(inked(&cursor1) > 20, "no cursor drawn");
+    assert_eq!(
+        chart,
+        pixels(&root, "chart-travel"),
+        "the chart was redrawn"
+    );
+    let text = q(&root, "#anim-time").text_content().unwrap();
+    assert!(text.contains("1.200"), "{text}");
+
+    // Play: the scrubber advances over a few frames.
+    click(&root, "#play");
+    assert_eq!(
+        q(&root, "#play").get_attribute("aria-pressed").as_deref(),
+        Some("true")
+    );
+    frames(12).await;
+    let t1 = scrubber.value_as_number();
+    assert!(t1 > 1.2, "the scrubber did not advance: {t1}");
+    assert_ne!(car1, pixels(&root, "chart-car"));
+    assert_ne!(cursor1, pixels(&root, "cursor-travel"));
+    assert_eq!(
+        chart,
+        pixels(&root, "chart-travel"),
+        "playing redrew a chart"
+    );
+
+    // Pause: it stops.
+    click(&root, "#play");
+    let t2 = scrubber.value_as_number();
+    frames(6).await;
+    assert_eq!(scrubber.value_as_number(), t2, "the playback did not stop");
+    assert_eq!(
+        q(&root, "#play").get_attribute("aria-pressed").as_deref(),
+        Some("false")
+    );
+}
+
+#[wasm_bindgen_test]
+async fn an_iso_8608_road_shows_the_comfort_and_road_holding_figures_of_the_core() {
+    let (root, app) = fresh_app(Scenario::default());
+    // The bump first: figures are there for every road.
+    let core = Analysis::run(&Scenario::default()).unwrap();
+    let check = |root: &Element, core: &Analysis| {
+        for s in Suspension::ALL {
+            let c = core.get(s).comfort;
+            let sel = format!("#comfort .comfort[data-suspension={}]", s.key());
+            assert_close(
+                attr_f64(root, &sel, "data-aw"),
+                c.weighted_rms_accel,
+                1e-12,
+                "aw",
+            );
+            assert_close(
+                attr_f64(root, &sel, "data-tyre-load"),
+                c.dynamic_tyre_load,
+                1e-12,
+                "tyre load",
+            );
+            assert_close(
+                attr_f64(root, &sel, "data-working-space"),
+                c.working_space,
+                1e-12,
+                "working space",
+            );
+            assert_eq!(
+                q(root, &sel).get_attribute("data-label").as_deref(),
+                Some(c.label.text())
+            );
+            assert!(q(root, &sel)
+                .text_content()
+                .unwrap()
+                .contains(c.label.text()));
+        }
+    };
+    check(&root, &core);
+    for (name, value) in [("road.kind", "iso8608"), ("road.class", "E")] {
+        let sel: web_sys::HtmlSelectElement = q(&root, &format!("select[name=\"{name}\"]"))
+            .dyn_into()
+            .unwrap();
+        sel.set_value(value);
+        fire(&sel, "input");
+        fire(&sel, "change");
+    }
+    type_into(&root, "road.seed", "7");
+    next_frame().await;
+    let mut want = Scenario::default();
+    want.road.kind = sprung::scenario::RoadKind::Iso8608;
+    want.road.class = sprung::scenario::RoadClass::E;
+    want.road.seed = 7;
+    assert_eq!(app.scenario(), want);
+    check(&root, &Analysis::run(&want).unwrap());
+}

@@ -3,14 +3,13 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use plotters::prelude::*;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{Element, Event, HtmlCanvasElement, HtmlElement};
 
-use super::backend::PageBackend;
 use super::dom::{self, as_input, as_select, attr_sel, query, query_all};
 use super::table;
+use super::{figures, views};
 use crate::analysis::{Analysis, Engine};
 use crate::charts::{self, PzView, Style};
 use crate::closed_loop::Output;
@@ -65,6 +64,8 @@ struct State {
     url_writer: Option<Rc<Closure<dyn FnMut()>>>,
     /// The element that holds each control's config value, looked up once at mount.
     value_elements: Vec<(&'static controls::Spec, Element)>,
+    /// The view switcher and the frequency, robustness and animation views.
+    views: views::Views,
 }
 
 /// A mounted app. Dropping it removes its event listeners.
@@ -89,7 +90,9 @@ impl Drop for App {
 impl App {
     /// Runs a pending update now (what the animation frame does). Returns whether one ran.
     pub fn flush(&self) -> bool {
-        run_update(&self.state)
+        let updated = run_update(&self.state);
+        views_tick(&self.state, dom::now_ms(), updated);
+        updated
     }
 
     /// The last good scenario.
@@ -170,23 +173,28 @@ fn shell_markup() -> String {
   <div class="controls" role="form" aria-label="settings">{controls}</div>
   <main class="views">
     <div id="error" role="alert" aria-live="assertive"></div>
-    <section class="charts">
-      <figure class="chart"><canvas id="chart-travel" aria-label="suspension travel against time"></canvas></figure>
-      <figure class="chart"><canvas id="chart-accel" aria-label="body acceleration against time"></canvas></figure>
-      <figure class="chart"><canvas id="chart-disp" aria-label="body displacement against time"></canvas></figure>
+    {tabs}
+    <section class="charts" data-view="time">
+      <figure class="chart time"><canvas id="chart-travel" aria-label="suspension travel against time"></canvas><canvas id="cursor-travel" class="cursor" aria-hidden="true"></canvas></figure>
+      <figure class="chart time"><canvas id="chart-accel" aria-label="body acceleration against time"></canvas><canvas id="cursor-accel" class="cursor" aria-hidden="true"></canvas></figure>
+      <figure class="chart time"><canvas id="chart-disp" aria-label="body displacement against time"></canvas><canvas id="cursor-disp" class="cursor" aria-hidden="true"></canvas></figure>
       <figure class="chart pz">
         <div class="pz-bar"><select id="pz-output" aria-label="output of the pole-zero map">{pz_options}</select>
           <select id="pz-view" aria-label="pole-zero map view"><option value="symlog">symmetric-log axes</option><option value="zoom">zoom: |s| ≤ 60 rad/s</option></select></div>
         <canvas id="chart-poles" aria-label="pole-zero map"></canvas>
       </figure>
+      {extra}
     </section>
     <section class="figures">
       <div id="badges" class="badges"></div>
+      <div id="comfort" class="comfort-row" aria-label="comfort and road holding (ISO 2631-1)"></div>
       <table id="metrics"></table>
     </section>
   </main>
 </div>"#,
-        controls = controls::markup()
+        controls = controls::markup(),
+        tabs = views::tabs_markup(),
+        extra = views::charts_markup()
     )
 }
 
@@ -220,6 +228,7 @@ pub fn mount_with(
         url_timer: None,
         url_writer: None,
         value_elements: value_elements(root),
+        views: views::Views::default(),
     }));
     {
         let st = state.clone();
@@ -235,9 +244,15 @@ pub fn mount_with(
     let frame: Frame = Rc::new(RefCell::new(None));
     {
         let st = state.clone();
-        *frame.borrow_mut() = Some(Closure::new(move |_t: f64| {
+        // Weak, so that the frame callback does not keep itself alive.
+        let fr = Rc::downgrade(&frame);
+        *frame.borrow_mut() = Some(Closure::new(move |t: f64| {
             st.borrow_mut().frame_requested = false;
-            run_update(&st);
+            let updated = run_update(&st);
+            views_tick(&st, t, updated);
+            if let Some(fr) = fr.upgrade() {
+                request_frame(&st, &fr);
+            }
         }));
     }
 
@@ -249,6 +264,12 @@ pub fn mount_with(
             if ev.type_() == "change" && is_import_input(&ev) {
                 import_file(&st, &fr, &ev);
                 return;
+            }
+            if let Some(target) = ev.target().and_then(|t| t.dyn_into::<Element>().ok()) {
+                if views::on_input(&mut st.borrow_mut().views, &target) {
+                    request_frame(&st, &fr);
+                    return;
+                }
             }
             on_input(&st, &ev);
             if ev.type_() == "change" {
@@ -264,6 +285,17 @@ pub fn mount_with(
         let st = state.clone();
         let fr = frame.clone();
         let cb = Closure::<dyn FnMut(Event)>::new(move |ev: Event| {
+            if let Some(target) = ev.target().and_then(|t| t.dyn_into::<Element>().ok()) {
+                let ours = {
+                    let mut s = st.borrow_mut();
+                    let s = &mut *s;
+                    views::on_click(&s.root, &mut s.views, &target)
+                };
+                if ours {
+                    request_frame(&st, &fr);
+                    return;
+                }
+            }
             if on_click(&st, &ev) {
                 st.borrow_mut().push_history = true;
                 request_frame(&st, &fr);
@@ -331,7 +363,7 @@ pub fn mount_with(
 
 fn request_frame(st: &Rc<RefCell<State>>, frame: &Frame) {
     let mut s = st.borrow_mut();
-    if !s.dirty || s.frame_requested {
+    if !(s.dirty || s.views.wants_frame()) || s.frame_requested {
         return;
     }
     if let (Some(win), Some(cb)) = (web_sys::window(), frame.borrow().as_ref()) {
@@ -620,9 +652,26 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
     let remember_ms = t1 - tr;
     let pz_output = s.pz_output;
     let pz_view = s.pz_view;
-    if let Some(a) = s.engine.last() {
-        draw_all(&root, a, pz_output, pz_view);
-        table::render(&root, a);
+    {
+        let s = &mut *s;
+        if let Some(a) = s.engine.last() {
+            // The charts size their canvases to the layout, so they are drawn before the figures
+            // change the DOM (reading a size after a DOM change forces a layout, milliseconds per
+            // update). Only the first update fills the figures first: until then they are empty and
+            // the charts would be sized to a taller space than they get.
+            let first = s.updates == 0;
+            s.views.check_sizes |= first;
+            if first {
+                table::render(&root, a);
+                figures::render(&root, a);
+            }
+            s.views.invalidate();
+            views::draw_visible(&root, &mut s.views, a, pz_output, pz_view);
+            if !first {
+                table::render(&root, a);
+                figures::render(&root, a);
+            }
+        }
     }
     let t2 = dom::now_ms();
     s.updates += 1;
@@ -646,8 +695,25 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
     true
 }
 
+/// One animation frame of the views (after the update, if one ran in this frame).
+fn views_tick(st: &Rc<RefCell<State>>, now_ms: f64, updated: bool) {
+    let mut s = st.borrow_mut();
+    let s = &mut *s;
+    if let Some(a) = s.engine.last() {
+        views::tick(
+            &s.root,
+            &mut s.views,
+            a,
+            s.pz_output,
+            s.pz_view,
+            now_ms,
+            updated,
+        );
+    }
+}
+
 /// Sizes a canvas's backing store to its CSS size × devicePixelRatio and returns the ratio.
-fn fit_canvas(canvas: &HtmlCanvasElement) -> f64 {
+pub(super) fn fit_canvas(canvas: &HtmlCanvasElement) -> f64 {
     let dpr = web_sys::window()
         .map(|w| w.device_pixel_ratio())
         .unwrap_or(1.0)
@@ -664,41 +730,8 @@ fn fit_canvas(canvas: &HtmlCanvasElement) -> f64 {
     dpr
 }
 
-fn canvas(root: &Element, id: &str) -> Option<HtmlCanvasElement> {
+pub(super) fn canvas(root: &Element, id: &str) -> Option<HtmlCanvasElement> {
     query(root, &format!("#{id}")).and_then(|e| e.dyn_into::<HtmlCanvasElement>().ok())
-}
-
-fn draw_all(root: &Element, a: &Analysis, pz_output: Output, pz_view: PzView) {
-    for (id, output) in TIME_CHARTS {
-        if let Some(c) = canvas(root, id) {
-            let dpr = fit_canvas(&c);
-            if let Some(backend) = PageBackend::new(c) {
-                let area = backend.into_drawing_area();
-                let style = Style {
-                    scale: dpr,
-                    ..Style::default()
-                };
-                if let Err(e) = charts::draw_time(&area, a, output, &style, None) {
-                    web_sys::console::error_1(&format!("{id}: {e}").into());
-                }
-                let _ = area.present();
-            }
-        }
-    }
-    if let Some(c) = canvas(root, "chart-poles") {
-        let dpr = fit_canvas(&c);
-        if let Some(backend) = PageBackend::new(c) {
-            let area = backend.into_drawing_area();
-            let style = Style {
-                scale: dpr,
-                ..Style::default()
-            };
-            if let Err(e) = charts::draw_pole_zero(&area, a, pz_output, &style, pz_view) {
-                web_sys::console::error_1(&format!("chart-poles: {e}").into());
-            }
-            let _ = area.present();
-        }
-    }
 }
 
 /// Records the new settings in the URL and localStorage. A committed change (a slider released, a box

@@ -6,7 +6,9 @@
 mod app;
 mod backend;
 mod dom;
+mod figures;
 mod table;
+mod views;
 
 pub use app::{mount, mount_with, App, MountOptions, STORAGE_KEY};
 

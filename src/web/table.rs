@@ -1,10 +1,18 @@
 //! The figures table and the stability badges. Only our own numbers and labels are written, so the
-//! markup is built as a string; nothing from the URL or a file ever reaches it.
+//! markup is built as a string; nothing from the URL or a file ever reaches it (every interpolated
+//! value is a formatted `f64` or a `&'static str` of the crate).
+//!
+//! Every figure cell carries its full-precision value for checks and tools, with the visible text
+//! unchanged: `data-suspension` (passive/pid/lqr), `data-output` (travel/body_accel/body_disp),
+//! `data-metric` (rise_time/peak/settling_time) and `data-value`, the number in round-trip precision
+//! ([`crate::cli::fmt_number`]); a figure that does not exist (an unsettled response) has no
+//! `data-value`. These are exactly the numbers `sprung metrics` prints.
 
 use web_sys::Element;
 
 use super::dom::query;
 use crate::analysis::Analysis;
+use crate::cli::fmt_number;
 use crate::closed_loop::{Output, Suspension};
 use crate::poles::Stability;
 use crate::report::paper_figures;
@@ -62,7 +70,7 @@ pub fn render(root: &Element, a: &Analysis) {
         for (i, s) in Suspension::ALL.iter().enumerate() {
             let m = a.metric(*s, o);
             let paper = preset.and_then(|p| paper_figures(p, o, *s));
-            let cell = |k: usize, ours: String, theirs: Option<String>| {
+            let cell = |k: usize, ours: String, value: Option<f64>, theirs: Option<String>| {
                 let class = if best[k] == Some(i) {
                     " class=\"best\""
                 } else {
@@ -71,7 +79,15 @@ pub fn render(root: &Element, a: &Analysis) {
                 let theirs = theirs
                     .map(|t| format!("<span class=\"paper\">{t}</span>"))
                     .unwrap_or_default();
-                format!("<td{class}>{ours}{theirs}</td>")
+                let metric = ["rise_time", "peak", "settling_time"][k];
+                let value = value
+                    .map(|v| format!(" data-value=\"{}\"", fmt_number(v)))
+                    .unwrap_or_default();
+                format!(
+                    "<td{class} data-suspension=\"{}\" data-output=\"{}\" data-metric=\"{metric}\"{value}>{ours}{theirs}</td>",
+                    s.key(),
+                    o.key()
+                )
             };
             if i == 0 {
                 h.push_str(&format!(
@@ -89,11 +105,13 @@ pub fn render(root: &Element, a: &Analysis) {
             h.push_str(&cell(
                 0,
                 fmt_time(m.rise_time),
+                m.rise_time,
                 paper.map(|p| format!("{:.3}", p.rise_time)),
             ));
             h.push_str(&cell(
                 1,
                 fmt_peak(m.peak),
+                Some(m.peak),
                 paper.map(|p| fmt_peak(p.overshoot)),
             ));
             let settle = if m.settling_time.is_none() && m.peak_time.is_some() {
@@ -104,6 +122,7 @@ pub fn render(root: &Element, a: &Analysis) {
             h.push_str(&cell(
                 2,
                 settle,
+                m.settling_time,
                 paper.map(|p| format!("{:.3}", p.settling_time)),
             ));
             h.push_str("</tr>");

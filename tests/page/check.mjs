@@ -5,12 +5,21 @@
 // Always: serves DIST on 127.0.0.1, loads it, waits for the first update, checks that the four charts
 // are drawn (non-blank canvases), that the controls, charts and figures table are inside the viewport
 // and do not overlap at 1280×800 and 1024×768, and that no console error or page error was logged.
+// Sharing (always): sliders set on one page, the URL it writes opened in a fresh browser context (empty
+//   storage) shows the same figures table and controls; reload, back/forward and the localStorage restore
+//   (no fragment) bring back the right settings; Export config, run through the native CLI
+//   (`--cli PATH`, default target/release/sprung: `sprung metrics --config FILE`), reproduces every
+//   figure cell's data-value to 1e-9 relative; Import config (#import-file) shows the file in the
+//   controls, and a malformed file or one with an unknown key shows a message naming the key and
+//   changes nothing.
 // --measure: 100 scripted slider moves per slider group, median and worst compute/draw from #status,
 //   checked against the budgets (median compute ≤ 2 ms, worst compute+draw ≤ 16 ms); exits 1 if missed.
 import { chromium } from 'playwright-core';
 import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
+import os from 'node:os';
+import { execFileSync } from 'node:child_process';
 
 const args = process.argv.slice(2);
 const opt = (name, dflt) => {
@@ -22,6 +31,7 @@ const dist = path.resolve(opt('--dist', 'dist'));
 const shots = opt('--screenshots', null);
 const jsonOut = opt('--json', null);
 const measure = flag('--measure');
+const cli = path.resolve(opt('--cli', 'target/release/sprung'));
 
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.png': 'image/png', '.svg': 'image/svg+xml', '.json': 'application/json' };
 const server = http.createServer((req, res) => {
@@ -102,6 +112,164 @@ for (const [w, h] of [[1280, 800], [1024, 768]]) {
     await page.screenshot({ path: path.join(shots, `page-${w}x${h}.png`) });
   }
   await context.close();
+}
+
+
+// ---- Sharing: permalink, reload, back/forward, localStorage, export → CLI, import ----
+{
+  const ready = (page) => page.waitForFunction(() => Number(document.querySelector('#status')?.dataset.updates || 0) >= 1, null, { timeout: 30000 });
+  const newPage = async () => {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1, acceptDownloads: true });
+    const page = await context.newPage();
+    const errors = [];
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    page.on('pageerror', (e) => errors.push(String(e)));
+    return { context, page, errors };
+  };
+  // Every control's value, by name (a slider and its box share the name: both are listed).
+  const controls = (page) => page.evaluate(() => [...document.querySelectorAll('.controls [name]')].map((e) => `${e.name}=${e.type === 'checkbox' ? e.checked : e.value}`));
+  const table = (page) => page.evaluate(() => document.querySelector('#metrics').innerHTML);
+  const updates = (page) => page.evaluate(() => Number(document.querySelector('#status').dataset.updates));
+  // Moves a slider (input while dragging, change on release), or sets a box/select/checkbox.
+  const set = (page, name, value, role = 'slider') => page.evaluate(([name, value, role]) => {
+    const el = role === 'select' ? document.querySelector(`select[name="${name}"]`) : document.querySelector(`input[name="${name}"][data-role=${role}]`);
+    if (role === 'check') el.checked = value; else el.value = String(value);
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+    el.dispatchEvent(new Event('change', { bubbles: true }));
+  }, [name, value, role]);
+  const boxValue = (page, name) => page.evaluate((name) => document.querySelector(`input[name="${name}"][data-role=number]`).value, name);
+  const settle = async (page, n0) => { await page.waitForFunction((n0) => Number(document.querySelector('#status').dataset.updates) > n0, n0, { timeout: 10000 }); };
+  const same = (what, a, b) => {
+    if (JSON.stringify(a) !== JSON.stringify(b)) fail(`share: ${what} differ:\n  ${JSON.stringify(a).slice(0, 400)}\n  ${JSON.stringify(b).slice(0, 400)}`);
+  };
+  const share = {};
+
+  const A = await newPage();
+  await A.page.goto(base, { waitUntil: 'load' });
+  await ready(A.page);
+  let n0 = await updates(A.page);
+  await set(A.page, 'vehicle.sprung_mass', 312);
+  await set(A.page, 'lqr.q.0', 7.5);
+  await set(A.page, 'pid.body.kp', 5.25);
+  await set(A.page, 'road.kind', 'step', 'select');
+  await set(A.page, 'pid.travel.enabled', false, 'check');
+  await settle(A.page, n0);
+  await A.page.waitForFunction(() => location.hash.includes('vehicle.sprung_mass=312') && location.hash.includes('road.kind=step'), null, { timeout: 10000 });
+  const href1 = await A.page.evaluate(() => location.href);
+  const table1 = await table(A.page);
+  const controls1 = await controls(A.page);
+  share.permalink = href1.slice(href1.indexOf('#'));
+  console.log(`share: permalink ${share.permalink}`);
+
+  // A fresh browser context (no storage), opened on the link.
+  const B = await newPage();
+  await B.page.goto(href1, { waitUntil: 'load' });
+  await ready(B.page);
+  same('figures table in a fresh context', await table(B.page), table1);
+  same('controls in a fresh context', await controls(B.page), controls1);
+  same('URL in a fresh context', await B.page.evaluate(() => location.href), href1);
+  // Reload.
+  await B.page.reload({ waitUntil: 'load' });
+  await ready(B.page);
+  same('figures table after reload', await table(B.page), table1);
+  same('controls after reload', await controls(B.page), controls1);
+  B.errors.forEach((e) => fail(`share (fresh context): console error: ${e}`));
+  await B.context.close();
+
+  // Back/forward: a second committed change is a new history entry.
+  n0 = await updates(A.page);
+  await set(A.page, 'vehicle.sprung_mass', 400);
+  await settle(A.page, n0);
+  await A.page.waitForFunction(() => location.hash.includes('vehicle.sprung_mass=400'), null, { timeout: 10000 });
+  const table2 = await table(A.page);
+  const controls2 = await controls(A.page);
+  if (table2 === table1) fail('share: the second change did not change the figures table');
+  await A.page.goBack();
+  await A.page.waitForFunction(() => document.querySelector('input[name="vehicle.sprung_mass"][data-role=number]').value === '312', null, { timeout: 10000 });
+  await A.page.waitForFunction((t) => document.querySelector('#metrics').innerHTML === t, table1, { timeout: 10000 }).catch(() => {});
+  same('URL after back', await A.page.evaluate(() => location.href), href1);
+  same('figures table after back', await table(A.page), table1);
+  same('controls after back', await controls(A.page), controls1);
+  await A.page.goForward();
+  await A.page.waitForFunction(() => document.querySelector('input[name="vehicle.sprung_mass"][data-role=number]').value === '400', null, { timeout: 10000 });
+  await A.page.waitForFunction((t) => document.querySelector('#metrics').innerHTML === t, table2, { timeout: 10000 }).catch(() => {});
+  same('figures table after forward', await table(A.page), table2);
+  same('controls after forward', await controls(A.page), controls2);
+
+  // No fragment: the last settings kept in this browser (localStorage).
+  const stored = await A.page.evaluate(() => localStorage.getItem('sprung.last'));
+  if (!stored || !stored.includes('vehicle.sprung_mass=400')) fail(`share: localStorage holds ${JSON.stringify(stored)}`);
+  await A.page.goto(base, { waitUntil: 'load' });
+  await ready(A.page);
+  same('figures table restored from localStorage', await table(A.page), table2);
+  same('controls restored from localStorage', await controls(A.page), controls2);
+
+  // Export config → the native CLI reproduces every figure cell to 1e-9.
+  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'sprung-check-'));
+  const [download] = await Promise.all([A.page.waitForEvent('download', { timeout: 10000 }), A.page.click('button[data-action=export]')]);
+  const exported = path.join(tmp, 'exported.json');
+  await download.saveAs(exported);
+  share.exported_name = download.suggestedFilename();
+  const cells = await A.page.evaluate(() => [...document.querySelectorAll('#metrics td[data-metric]')].map((td) => ({
+    s: td.dataset.suspension, o: td.dataset.output, m: td.dataset.metric, v: td.hasAttribute('data-value') ? Number(td.dataset.value) : null, text: td.firstChild?.textContent,
+  })));
+  if (cells.length !== 27) fail(`share: ${cells.length} figure cells with data-metric, expected 27`);
+  let worst = 0;
+  if (!fs.existsSync(cli)) {
+    fail(`share: no CLI at ${cli} (build it with cargo build --release --bin sprung, or pass --cli PATH)`);
+  } else {
+    const figures = JSON.parse(execFileSync(cli, ['metrics', '--config', exported], { encoding: 'utf8' }));
+    for (const c of cells) {
+      const want = figures[c.s]?.[c.o]?.[c.m];
+      if (want === undefined) { fail(`share: the CLI has no ${c.s}.${c.o}.${c.m}`); continue; }
+      if (want === null || c.v === null) {
+        if (want !== c.v) fail(`share: ${c.s} ${c.o} ${c.m}: page ${c.v}, CLI ${want}`);
+        continue;
+      }
+      const rel = Math.abs(c.v - want) / Math.max(Math.abs(want), 1e-300);
+      worst = Math.max(worst, want === c.v ? 0 : rel);
+      if (!(rel <= 1e-9) && c.v !== want) fail(`share: ${c.s} ${c.o} ${c.m}: page ${c.v} (shown ${c.text}), CLI ${want}, relative difference ${rel}`);
+    }
+    share.cli_cells = cells.length;
+    share.cli_worst_relative_difference = worst;
+    console.log(`share: ${cells.length} figure cells match \`sprung metrics\` on the exported config (worst relative difference ${worst})`);
+  }
+
+  // Import: a good config shows in the controls; a malformed one and one with an unknown key change nothing.
+  const importFile = async (name, text) => A.page.setInputFiles('#import-file', { name, mimeType: 'application/json', buffer: Buffer.from(text) });
+  n0 = await updates(A.page);
+  await importFile('good.json', JSON.stringify({ vehicle: { sprung_mass: 280 }, lqr: { r: 2 }, road: { kind: 'step', height: 0.05 } }));
+  await A.page.waitForFunction(() => document.querySelector('input[name="vehicle.sprung_mass"][data-role=number]').value === '280', null, { timeout: 10000 });
+  await settle(A.page, n0);
+  for (const [name, want] of [['vehicle.sprung_mass', '280'], ['lqr.r', '2'], ['road.height', '0.05']]) {
+    const got = await boxValue(A.page, name);
+    if (got !== want) fail(`share: after import ${name} shows ${got}, expected ${want}`);
+  }
+  if (await A.page.evaluate(() => document.querySelector('select[name="road.kind"]').value) !== 'step') fail('share: after import road.kind is not step');
+  await A.page.waitForFunction(() => location.hash.includes('vehicle.sprung_mass=280'), null, { timeout: 10000 }).catch(() => fail('share: the import did not update the URL'));
+  const tableImported = await table(A.page);
+  const controlsImported = await controls(A.page);
+  for (const [name, text, key] of [
+    ['malformed.json', '{"vehicle": {"sprung_mass": 300,', null],
+    ['unknown-key.json', '{"vehicle": {"sprung_mas": 300}}', 'sprung_mas'],
+    ['bad-value.json', '{"lqr": {"r": -1}}', 'lqr.r'],
+  ]) {
+    await A.page.evaluate(() => { document.querySelector('#error').textContent = ''; });
+    await importFile(name, text);
+    await A.page.waitForFunction(() => document.querySelector('#error').textContent !== '', null, { timeout: 10000 }).catch(() => {});
+    const msg = await A.page.evaluate(() => document.querySelector('#error').textContent);
+    if (!msg) fail(`share: importing ${name} showed no message`);
+    if (key && !msg.includes(key)) fail(`share: importing ${name}: the message ${JSON.stringify(msg)} does not name ${key}`);
+    await new Promise((r) => setTimeout(r, 100));
+    same(`figures table after importing ${name}`, await table(A.page), tableImported);
+    same(`controls after importing ${name}`, await controls(A.page), controlsImported);
+    share[`import_${name}`] = msg;
+  }
+  A.errors.forEach((e) => fail(`share: console error: ${e}`));
+  await A.context.close();
+  fs.rmSync(tmp, { recursive: true, force: true });
+  report.share = share;
+  console.log('share: permalink, fresh context, reload, back/forward, localStorage, export → CLI, import checked');
 }
 
 const quantile = (xs, q) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.floor(q * (s.length - 1) + 0.5))]; };

@@ -1,0 +1,585 @@
+//! The view switcher and the extra views: frequency response, robustness sweep, animation (with the
+//! time-chart cursors on overlay canvases). The logic lives in [`crate::views`]; this module draws.
+//!
+//! Every canvas remembers the analysis generation it was last drawn for, and only canvases of the view
+//! on screen are drawn: a hidden view costs nothing until it is shown, then it is drawn at once. While
+//! the animation plays, only the schematic and the cursor overlays are redrawn.
+
+use plotters::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{CanvasRenderingContext2d, Element, HtmlCanvasElement};
+
+use super::app::{canvas, fit_canvas};
+use super::backend::PageBackend;
+use super::dom::{self, as_input, query};
+use crate::analysis::Analysis;
+use crate::charts::{self, ChartLayout, PzView, Style};
+use crate::closed_loop::{Output, Suspension};
+use crate::freq::FreqResponse;
+use crate::scenario::Scenario;
+use crate::sweep::SweepGrid;
+use crate::views::{
+    self as logic, IncrementalSweep, InvariantPoint, View, DEFAULT_SPEED, FREQ_CHOICES, SPEEDS,
+    SWEEP_POINTS_PER_FRAME,
+};
+
+/// The time charts: canvas id, its cursor overlay id, output.
+pub const TIME_CHARTS: [(&str, &str, Output); 3] = [
+    ("chart-travel", "cursor-travel", Output::Travel),
+    ("chart-accel", "cursor-accel", Output::BodyAccel),
+    ("chart-disp", "cursor-disp", Output::BodyDisp),
+];
+
+/// Canvases whose drawn generation is tracked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Slot {
+    Travel,
+    Accel,
+    Disp,
+    Poles,
+    Freq,
+    Robust,
+    Car,
+}
+
+const SLOTS: usize = 7;
+
+fn slot_canvas(s: Slot) -> &'static str {
+    match s {
+        Slot::Travel => "chart-travel",
+        Slot::Accel => "chart-accel",
+        Slot::Disp => "chart-disp",
+        Slot::Poles => "chart-poles",
+        Slot::Freq => "chart-freq",
+        Slot::Robust => "chart-robust",
+        Slot::Car => "chart-car",
+    }
+}
+
+/// The state of the views.
+#[derive(Debug)]
+pub struct Views {
+    pub view: View,
+    /// The output of the frequency chart; `None` = all three as small multiples.
+    pub freq_output: Option<Output>,
+    /// Bumped by every successful update (and by anything that needs a full redraw).
+    pub generation: u64,
+    drawn: [u64; SLOTS],
+    freq: Option<(Scenario, FreqResponse, InvariantPoint)>,
+    sweep: Option<IncrementalSweep>,
+    sweep_error: Option<String>,
+    pub playing: bool,
+    pub time: f64,
+    pub speed: f64,
+    last_ms: Option<f64>,
+    /// The schematic and the cursors need drawing.
+    pub anim_dirty: bool,
+    time_layouts: [Option<ChartLayout>; 3],
+    /// At the next frame without an update, redraw the canvases whose size no longer matches the
+    /// layout (the first draw happens before the page has settled).
+    pub check_sizes: bool,
+}
+
+impl Default for Views {
+    fn default() -> Self {
+        Views {
+            view: View::Time,
+            freq_output: Some(Output::BodyAccel),
+            generation: 1,
+            drawn: [0; SLOTS],
+            freq: None,
+            sweep: None,
+            sweep_error: None,
+            playing: false,
+            time: 0.0,
+            speed: DEFAULT_SPEED,
+            last_ms: None,
+            anim_dirty: true,
+            time_layouts: [None, None, None],
+            check_sizes: false,
+        }
+    }
+}
+
+impl Views {
+    /// Marks everything for redrawing (a new analysis, a resize).
+    pub fn invalidate(&mut self) {
+        self.generation += 1;
+        self.anim_dirty = true;
+    }
+
+    /// Whether the views need another animation frame (playing, or a sweep in progress on screen).
+    pub fn wants_frame(&self) -> bool {
+        self.check_sizes
+            || (self.view == View::Anim && (self.playing || self.anim_dirty))
+            || (self.view == View::Robust
+                && self.sweep.as_ref().is_none_or(|s| !s.is_complete())
+                && self.sweep_error.is_none())
+            || self.view_stale()
+    }
+
+    fn view_stale(&self) -> bool {
+        visible(self.view)
+            .iter()
+            .any(|s| self.drawn[*s as usize] != self.generation)
+    }
+}
+
+fn visible(v: View) -> &'static [Slot] {
+    match v {
+        View::Time => &[Slot::Travel, Slot::Accel, Slot::Disp, Slot::Poles],
+        View::Freq => &[Slot::Freq],
+        View::Robust => &[Slot::Robust],
+        View::Anim => &[Slot::Travel, Slot::Accel, Slot::Disp, Slot::Car],
+    }
+}
+
+/// The tab bar.
+pub fn tabs_markup() -> String {
+    let tabs: String = View::ALL
+        .iter()
+        .map(|v| {
+            format!(
+                "<button type=\"button\" role=\"tab\" data-view=\"{k}\" id=\"tab-{k}\" aria-selected=\"{sel}\">{l}</button>",
+                k = v.key(),
+                l = v.label(),
+                sel = *v == View::Time
+            )
+        })
+        .collect();
+    format!("<nav class=\"view-tabs\" role=\"tablist\" aria-label=\"views\">{tabs}</nav>")
+}
+
+/// The extra chart cells (inside `.charts`, after the pole-zero map).
+pub fn charts_markup() -> String {
+    let freq_options: String = FREQ_CHOICES
+        .iter()
+        .map(|o| format!("<option value=\"{}\">{}</option>", o.key(), o.label()))
+        .chain(std::iter::once(
+            "<option value=\"all\">all three (small multiples)</option>".to_string(),
+        ))
+        .collect();
+    let speeds: String = SPEEDS
+        .iter()
+        .map(|s| {
+            format!(
+                "<option value=\"{s}\"{sel}>{s}× speed</option>",
+                sel = if *s == DEFAULT_SPEED { " selected" } else { "" }
+            )
+        })
+        .collect();
+    format!(
+        r#"<figure class="chart freq"><div class="chart-bar"><select id="freq-output" aria-label="output of the frequency response">{freq_options}</select>
+  <span class="hint">|G(jω)| from road displacement zr; all suspensions' body acceleration passes through the invariant point ◆</span></div>
+  <canvas id="chart-freq" aria-label="frequency response"></canvas></figure>
+<figure class="chart robust"><div class="chart-bar"><span>Controllers fixed at their nominal design; plant sprung mass varied</span><output id="robust-progress" aria-live="polite"></output></div>
+  <canvas id="chart-robust" aria-label="robustness sweep over the sprung-mass error"></canvas></figure>
+<figure class="chart car"><div class="chart-bar anim-bar"><button type="button" id="play" aria-pressed="false">▶ Play</button>
+  <select id="speed" aria-label="playback speed">{speeds}</select>
+  <input type="range" id="scrubber" min="0" max="5" step="0.001" value="0" aria-label="time">
+  <output id="anim-time">t = 0.000 s</output></div>
+  <canvas id="chart-car" aria-label="quarter-car animation"></canvas></figure>"#
+    )
+}
+
+/// Shows view `v`: the tab, the grid's view attribute; stops the playback when leaving the animation.
+pub fn show(root: &Element, views: &mut Views, v: View) {
+    if views.view == v {
+        return;
+    }
+    if views.view == View::Anim {
+        set_playing(root, views, false);
+    }
+    views.view = v;
+    views.anim_dirty = true;
+    if let Some(c) = query(root, ".charts") {
+        let _ = c.set_attribute("data-view", v.key());
+    }
+    for t in dom::query_all(root, ".view-tabs [data-view]") {
+        let on = t.get_attribute("data-view").as_deref() == Some(v.key());
+        let _ = t.set_attribute("aria-selected", if on { "true" } else { "false" });
+    }
+    // Canvases that were hidden have no size yet: draw them now that they are laid out.
+    for s in visible(v) {
+        views.drawn[*s as usize] = 0;
+    }
+}
+
+pub fn set_playing(root: &Element, views: &mut Views, on: bool) {
+    views.playing = on;
+    views.last_ms = None;
+    if let Some(b) = query(root, "#play") {
+        let _ = b.set_attribute("aria-pressed", if on { "true" } else { "false" });
+        b.set_text_content(Some(if on { "❚❚ Pause" } else { "▶ Play" }));
+    }
+}
+
+/// Handles the views' own inputs (not config keys). Returns whether the event was ours.
+pub fn on_input(views: &mut Views, target: &Element) -> bool {
+    match target.id().as_str() {
+        "freq-output" => {
+            if let Some(sel) = dom::as_select(target) {
+                views.freq_output = Output::from_key(&sel.value());
+            }
+            views.drawn[Slot::Freq as usize] = 0;
+            true
+        }
+        "speed" => {
+            if let Some(sel) = dom::as_select(target) {
+                views.speed = sel.value().parse().unwrap_or(DEFAULT_SPEED);
+            }
+            views.last_ms = None;
+            true
+        }
+        "scrubber" => {
+            if let Some(i) = as_input(target) {
+                let v = i.value_as_number();
+                if v.is_finite() {
+                    views.time = v;
+                    views.last_ms = None;
+                }
+            }
+            views.anim_dirty = true;
+            true
+        }
+        _ => false,
+    }
+}
+
+/// Handles clicks on the tabs and the play button. Returns whether the click was ours.
+pub fn on_click(root: &Element, views: &mut Views, target: &Element) -> bool {
+    if let Some(tab) = target.closest(".view-tabs [data-view]").ok().flatten() {
+        if let Some(v) = tab
+            .get_attribute("data-view")
+            .and_then(|k| View::from_key(&k))
+        {
+            show(root, views, v);
+        }
+        return true;
+    }
+    if target.closest("#play").ok().flatten().is_some() {
+        let on = !views.playing;
+        set_playing(root, views, on);
+        views.anim_dirty = true;
+        return true;
+    }
+    false
+}
+
+fn style(dpr: f64) -> Style {
+    Style {
+        scale: dpr,
+        ..Style::default()
+    }
+}
+
+/// Draws `f` on canvas `id` at its CSS size × devicePixelRatio.
+fn draw_on<F>(root: &Element, id: &str, f: F) -> Option<ChartLayout>
+where
+    F: FnOnce(
+        &DrawingArea<PageBackend, plotters::coord::Shift>,
+        &Style,
+    ) -> Result<ChartLayout, charts::ChartError>,
+{
+    let c = canvas(root, id)?;
+    let dpr = fit_canvas(&c);
+    let backend = PageBackend::new(c)?;
+    let area = backend.into_drawing_area();
+    let r = f(&area, &style(dpr));
+    let _ = area.present();
+    match r {
+        Ok(l) => Some(l),
+        Err(e) => {
+            web_sys::console::error_1(&format!("{id}: {e}").into());
+            None
+        }
+    }
+}
+
+/// Draws every canvas of the view on screen that is not up to date with the analysis.
+pub fn draw_visible(
+    root: &Element,
+    views: &mut Views,
+    a: &Analysis,
+    pz_output: Output,
+    pz_view: PzView,
+) {
+    let g = views.generation;
+    for slot in visible(views.view) {
+        if views.drawn[*slot as usize] == g {
+            continue;
+        }
+        views.drawn[*slot as usize] = g;
+        match slot {
+            Slot::Travel | Slot::Accel | Slot::Disp => {
+                let i = *slot as usize;
+                let (id, _, o) = TIME_CHARTS[i];
+                views.time_layouts[i] =
+                    draw_on(root, id, |area, st| charts::draw_time(area, a, o, st, None));
+                views.anim_dirty = true;
+            }
+            Slot::Poles => {
+                draw_on(root, "chart-poles", |area, st| {
+                    charts::draw_pole_zero(area, a, pz_output, st, pz_view)
+                });
+            }
+            Slot::Freq => draw_freq(root, views, a),
+            Slot::Robust => {
+                if views.sweep.as_ref().is_none_or(|s| !s.is_for(&a.scenario)) {
+                    views.sweep_error = None;
+                    views.sweep = match IncrementalSweep::new(a, &SweepGrid::default()) {
+                        Ok(s) => Some(s),
+                        Err(e) => {
+                            views.sweep_error = Some(e.to_string());
+                            None
+                        }
+                    };
+                }
+                draw_robust(root, views, a);
+            }
+            Slot::Car => views.anim_dirty = true,
+        }
+    }
+}
+
+fn draw_freq(root: &Element, views: &mut Views, a: &Analysis) {
+    if views.freq.as_ref().is_none_or(|(s, _, _)| *s != a.scenario) {
+        match logic::freq_response(a) {
+            Ok(r) => views.freq = Some((a.scenario.clone(), r, logic::invariant_point(a))),
+            Err(e) => {
+                views.freq = None;
+                web_sys::console::error_1(&format!("chart-freq: {e}").into());
+                return;
+            }
+        }
+    }
+    let Some((_, r, ip)) = &views.freq else {
+        return;
+    };
+    let choice = views.freq_output;
+    draw_on(root, "chart-freq", |area, st| match choice {
+        Some(o) => charts::draw_lines(area, &logic::freq_chart(r, o, Some(ip)), st),
+        None => {
+            let small = Style {
+                font_px: 11.0,
+                ..*st
+            };
+            let parts = area.split_evenly((1, FREQ_CHOICES.len()));
+            let mut first = ChartLayout::default();
+            for (i, (p, o)) in parts.iter().zip(FREQ_CHOICES).enumerate() {
+                let l = charts::draw_lines(p, &logic::freq_chart(r, o, Some(ip)), &small)?;
+                if i == 0 {
+                    first = l;
+                }
+            }
+            Ok(first)
+        }
+    });
+    if let Some(c) = query(root, "#chart-freq") {
+        let fmt =
+            |m: Option<crate::freq::Mode>| m.map_or(String::new(), |m| format!("{}", m.natural_hz));
+        let gains: Vec<String> = ip.gains.iter().map(|g| format!("{g}")).collect();
+        for (k, v) in [
+            ("data-invariant-hz", format!("{}", ip.f_hz)),
+            ("data-invariant-gains", gains.join(",")),
+            ("data-predicted-gain", format!("{}", ip.predicted)),
+            ("data-body-hz", fmt(r.modes.body)),
+            ("data-wheel-hop-hz", fmt(r.modes.wheel_hop)),
+            (
+                "data-output",
+                choice.map_or("all".to_string(), |o| o.key().to_string()),
+            ),
+        ] {
+            let _ = c.set_attribute(k, &v);
+        }
+    }
+}
+
+fn draw_robust(root: &Element, views: &Views, a: &Analysis) {
+    let progress = match (&views.sweep, &views.sweep_error) {
+        (_, Some(e)) => format!("sweep failed: {e}"),
+        (Some(sw), None) => match &sw.error {
+            Some(e) => format!("sweep stopped at point {}: {e}", sw.done() + 1),
+            None if sw.is_complete() => format!("{} points", sw.total()),
+            None => format!("computing {}/{}…", sw.done(), sw.total()),
+        },
+        (None, None) => String::new(),
+    };
+    dom::set_text(root, "#robust-progress", &progress);
+    let Some(sw) = &views.sweep else {
+        return;
+    };
+    let (poles, peaks) = logic::robust_charts(&sw.sweep, sw.total(), a.scenario.sprung_mass_error);
+    draw_on(root, "chart-robust", |area, st| {
+        let (_, h) = area.dim_in_pixel();
+        let (top, bottom) = area.split_vertically(h / 2);
+        let l = charts::draw_lines(&top, &poles, st)?;
+        charts::draw_lines(&bottom, &peaks, st)?;
+        Ok(l)
+    });
+    if let Some(c) = query(root, "#chart-robust") {
+        let _ = c.set_attribute("data-done", &sw.done().to_string());
+        let _ = c.set_attribute("data-total", &sw.total().to_string());
+        for s in Suspension::ALL {
+            let max = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let _ = c.set_attribute(
+                &format!("data-max-re-{}", s.key()),
+                &format!("{}", max(&sw.sweep.max_real_part[s.index()])),
+            );
+            let _ = c.set_attribute(
+                &format!("data-peak-max-{}", s.key()),
+                &format!("{}", max(&sw.sweep.peak_body_disp[s.index()])),
+            );
+        }
+    }
+}
+
+/// One frame of the views: draws what became visible or stale, advances the sweep (only in frames
+/// without a slider update, so it never adds to an update's cost) and the playback. Returns whether
+/// another frame is wanted.
+pub fn tick(
+    root: &Element,
+    views: &mut Views,
+    a: &Analysis,
+    pz_output: Output,
+    pz_view: PzView,
+    now_ms: f64,
+    updated: bool,
+) -> bool {
+    if views.check_sizes && !updated {
+        views.check_sizes = false;
+        let dpr = web_sys::window()
+            .map(|w| w.device_pixel_ratio())
+            .unwrap_or(1.0)
+            .max(1.0);
+        for slot in visible(views.view) {
+            if let Some(c) = canvas(root, slot_canvas(*slot)) {
+                let el: &web_sys::HtmlElement = c.unchecked_ref();
+                let w = (el.client_width().max(1) as f64 * dpr).round() as u32;
+                let h = (el.client_height().max(1) as f64 * dpr).round() as u32;
+                if c.width() != w || c.height() != h {
+                    views.drawn[*slot as usize] = 0;
+                }
+            }
+        }
+    }
+    draw_visible(root, views, a, pz_output, pz_view);
+    if views.view == View::Robust && !updated {
+        let stepped = views
+            .sweep
+            .as_mut()
+            .is_some_and(|s| !s.is_complete() && s.step(SWEEP_POINTS_PER_FRAME) > 0);
+        let errored = views.sweep.as_ref().is_some_and(|s| s.error.is_some());
+        if stepped || errored {
+            draw_robust(root, views, a);
+        }
+    }
+    if views.view == View::Anim {
+        let duration = a.t.last().copied().unwrap_or(0.0);
+        if views.playing {
+            if let Some(last) = views.last_ms {
+                views.time =
+                    logic::advance(views.time, (now_ms - last) / 1000.0, views.speed, duration);
+            }
+            views.last_ms = Some(now_ms);
+            views.anim_dirty = true;
+        }
+        if views.anim_dirty {
+            views.anim_dirty = false;
+            draw_animation(root, views, a, duration);
+        }
+    }
+    views.wants_frame()
+}
+
+fn draw_animation(root: &Element, views: &mut Views, a: &Analysis, duration: f64) {
+    views.time = views.time.clamp(0.0, duration.max(0.0));
+    let k = logic::sample_index(&a.t, views.time);
+    let time = a.t.get(k).copied().unwrap_or(0.0);
+    if let Some(s) = query(root, "#scrubber").and_then(|e| as_input(&e)) {
+        let max = format!("{duration}");
+        if s.max() != max {
+            s.set_max(&max);
+        }
+        let step = format!("{}", a.scenario.dt);
+        if s.step() != step {
+            s.set_step(&step);
+        }
+        s.set_value_as_number(views.time);
+    }
+    dom::set_text(root, "#anim-time", &format!("t = {time:.3} s"));
+    let frames = logic::car_frames(a, k);
+    let ex = logic::exaggeration(a);
+    draw_on(root, "chart-car", |area, st| {
+        let big = Style {
+            font_px: 15.0,
+            ..*st
+        };
+        charts::draw_quarter_car(area, &frames, &big, ex)
+    });
+    if let Some(c) = query(root, "#chart-car") {
+        let _ = c.set_attribute("data-sample", &k.to_string());
+        let _ = c.set_attribute("data-time", &format!("{time}"));
+        let _ = c.set_attribute("data-exaggeration", &format!("{ex}"));
+        let _ = c.set_attribute(
+            "title",
+            &format!("vertical motion drawn {ex:.1}× its size; arrows: actuator force Fa"),
+        );
+    }
+    draw_cursors(root, views, a, k);
+}
+
+/// The cursor line (and a dot on each suspension's curve) on each time chart's overlay canvas.
+fn draw_cursors(root: &Element, views: &Views, a: &Analysis, k: usize) {
+    let t = a.t.get(k).copied().unwrap_or(0.0);
+    for (i, (chart_id, overlay_id, o)) in TIME_CHARTS.iter().enumerate() {
+        let (Some(chart), Some(overlay)) = (canvas(root, chart_id), canvas(root, overlay_id))
+        else {
+            continue;
+        };
+        if overlay.width() != chart.width() {
+            overlay.set_width(chart.width());
+        }
+        if overlay.height() != chart.height() {
+            overlay.set_height(chart.height());
+        }
+        let Some(ctx) = context(&overlay) else {
+            continue;
+        };
+        ctx.clear_rect(0.0, 0.0, overlay.width() as f64, overlay.height() as f64);
+        let Some(l) = &views.time_layouts[i] else {
+            continue;
+        };
+        let (left, top, right, bottom) = l.plot;
+        let x = l.x.to_pixel(t);
+        if !(x.is_finite() && right > left && x >= left as f64 && x <= right as f64) {
+            continue;
+        }
+        let dpr = web_sys::window()
+            .map(|w| w.device_pixel_ratio())
+            .unwrap_or(1.0)
+            .max(1.0);
+        ctx.set_stroke_style_str("rgba(20,20,20,0.85)");
+        ctx.set_line_width(2.0 * dpr);
+        ctx.begin_path();
+        ctx.move_to(x, top as f64);
+        ctx.line_to(x, bottom as f64);
+        ctx.stroke();
+        for s in &a.suspensions {
+            let Some(v) = s.trace.get(*o).get(k).copied() else {
+                continue;
+            };
+            let y = l.y.to_pixel(v);
+            if y.is_finite() && y >= top as f64 && y <= bottom as f64 {
+                ctx.set_fill_style_str(charts::COLOUR_HEX[s.which.index()]);
+                ctx.begin_path();
+                let _ = ctx.arc(x, y, 4.5 * dpr, 0.0, std::f64::consts::TAU);
+                ctx.fill();
+            }
+        }
+    }
+}
+
+fn context(c: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
+    c.get_context("2d").ok()??.dyn_into().ok()
+}

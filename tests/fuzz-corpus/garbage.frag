@@ -1,0 +1,1 @@
+%&%%&=&&&v=99&noise=maybe&pid.body.enabled=<b>

@@ -1,0 +1,1 @@
+v=1&road.kind=iso8608&road.class=H&road.seed=42

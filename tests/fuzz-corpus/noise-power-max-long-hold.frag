@@ -1,0 +1,1 @@
+v=1&noise=on&noise.power=1.7976931348623157e308&noise.sample_time=10

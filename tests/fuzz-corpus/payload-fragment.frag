@@ -1,0 +1,1 @@
+v=1&road.kind=%3Cimg%20src%3Dx%20onerror%3Dalert(1)%3E&%3Cscript%3Ewindow.__pwned%3D1%3C%2Fscript%3E=1
