@@ -198,30 +198,114 @@ impl WkFilter {
     }
 
     /// The weighted signal of `u` (one value per sample, linear between), from rest.
+    ///
+    /// The four sections are in cascade, so Φ is block lower-triangular: each row is summed only up to
+    /// its last non-zero state entry, then the input entry, in the same order as a full row (the
+    /// skipped terms are exact zeros), and the input state's own row is not computed (it is set to the
+    /// next sample).
     pub fn run(&self, u: &[f64]) -> Vec<f64> {
-        let n = self.n;
+        if self.n == 9 {
+            return self.run_fixed::<9>(u);
+        }
+        self.run_dynamic(u)
+    }
+
+    /// [`WkFilter::run`] for the filter's actual size, with fixed-size arrays (the same arithmetic in
+    /// the same order, so the same bits).
+    fn run_fixed<const N: usize>(&self, u: &[f64]) -> Vec<f64> {
+        let m = N - 1;
+        let mut phi = [[0.0; N]; N];
+        for (i, row) in phi.iter_mut().enumerate() {
+            row.copy_from_slice(&self.phi[i * N..(i + 1) * N]);
+        }
+        let mut gamma = [0.0; N];
+        gamma.copy_from_slice(&self.gamma[..N]);
+        let mut c = [0.0; N];
+        c.copy_from_slice(&self.c[..N]);
+        let mut ends = [0usize; N];
+        for i in 0..m {
+            ends[i] = phi[i][..m]
+                .iter()
+                .rposition(|v| *v != 0.0)
+                .map_or(0, |j| j + 1);
+        }
+        let c_start = c[..m].iter().position(|v| *v != 0.0).unwrap_or(m);
         let mut out = Vec::with_capacity(u.len());
-        let mut x = vec![0.0; n];
-        let mut next = vec![0.0; n];
+        let mut x = [0.0; N];
         if let Some(&u0) = u.first() {
-            x[n - 1] = u0;
+            x[m] = u0;
         }
         let inv_dt = 1.0 / self.dt;
         for k in 0..u.len() {
-            out.push(self.c.iter().zip(&x).map(|(c, x)| c * x).sum());
+            let mut y = 0.0;
+            for j in c_start..m {
+                y += c[j] * x[j];
+            }
+            out.push(y + c[m] * x[m]);
             if k + 1 == u.len() {
                 break;
             }
             let v = (u[k + 1] - u[k]) * inv_dt;
-            for (i, nx) in next.iter_mut().enumerate() {
+            let mut next = [0.0; N];
+            for i in 0..m {
+                let mut acc = 0.0;
+                for j in 0..ends[i] {
+                    acc += phi[i][j] * x[j];
+                }
+                let value = acc + phi[i][m] * x[m] + gamma[i] * v;
+                next[i] = if value.abs() < 1e-285 { 0.0 } else { value };
+            }
+            next[m] = u[k + 1];
+            x = next;
+        }
+        out
+    }
+
+    fn run_dynamic(&self, u: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let m = n - 1; // the input state
+        let mut out = Vec::with_capacity(u.len());
+        let mut x = vec![0.0; n];
+        let mut next = vec![0.0; n];
+        if let Some(&u0) = u.first() {
+            x[m] = u0;
+        }
+        // Per row: one past its last non-zero entry among the states.
+        let ends: Vec<usize> = (0..m)
+            .map(|i| {
+                let row = &self.phi[i * n..i * n + m];
+                row.iter().rposition(|v| *v != 0.0).map_or(0, |j| j + 1)
+            })
+            .collect();
+        let c_start = self.c[..m].iter().position(|v| *v != 0.0).unwrap_or(m);
+        let inv_dt = 1.0 / self.dt;
+        for k in 0..u.len() {
+            let y: f64 = self.c[c_start..m]
+                .iter()
+                .zip(&x[c_start..m])
+                .map(|(c, x)| c * x)
+                .sum::<f64>()
+                + self.c[m] * x[m];
+            out.push(y);
+            if k + 1 == u.len() {
+                break;
+            }
+            let v = (u[k + 1] - u[k]) * inv_dt;
+            for (i, nx) in next[..m].iter_mut().enumerate() {
                 let row = &self.phi[i * n..(i + 1) * n];
-                let value = row.iter().zip(&x).map(|(p, x)| p * x).sum::<f64>() + self.gamma[i] * v;
+                let value = row[..ends[i]]
+                    .iter()
+                    .zip(&x)
+                    .map(|(p, x)| p * x)
+                    .sum::<f64>()
+                    + row[m] * x[m]
+                    + self.gamma[i] * v;
                 // A decaying state would otherwise reach subnormal numbers, which cost ~100× per
                 // operation on common CPUs; values this small change no figure.
                 *nx = if value.abs() < 1e-285 { 0.0 } else { value };
             }
             std::mem::swap(&mut x, &mut next);
-            x[n - 1] = u[k + 1];
+            x[m] = u[k + 1];
         }
         out
     }

@@ -211,12 +211,9 @@ async fn a_permalink_opened_in_a_fresh_app_shows_identical_figures() {
     }
 }
 
-/// A link (or an imported config) with more than 6 significant digits must open exactly. Ignored until
-/// the page's number boxes hold round-trip text: `write_controls` (src/web/app.rs) writes
-/// `format_number(v)` (6 significant digits) into each box and the next update reads the box back, so
-/// 987.654321 becomes 987.654 (see the report of the sharing work).
+/// A link (or an imported config) with more than 6 significant digits must open exactly: the number
+/// boxes hold the short form only when it reads back exactly, else the full round-trip form.
 #[wasm_bindgen_test]
-#[ignore]
 async fn a_full_precision_link_opens_exactly() {
     let mut s = Scenario::default();
     s.pid.travel.ki = 987.654321;

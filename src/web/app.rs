@@ -32,6 +32,20 @@ pub struct MountOptions {
     pub storage: bool,
 }
 
+/// Runs with more samples per signal than this are computed a stage per frame, with a progress line,
+/// so that the page never blocks for long (a 60 s run at 0.1 ms has 600 001 samples).
+pub const LONG_RUN_SAMPLES: usize = 100_000;
+
+/// Milliseconds of staged work per frame before yielding to the browser.
+const FRAME_BUDGET_MS: f64 = 24.0;
+
+/// A staged update: the job and what the update has measured so far.
+struct PendingJob {
+    job: crate::analysis::Job,
+    compute_ms: f64,
+    engine_ms: f64,
+}
+
 /// The localStorage key of the last good settings (a permalink fragment).
 pub const STORAGE_KEY: &str = "sprung.last";
 
@@ -59,6 +73,13 @@ struct State {
     last_edited: Option<String>,
     /// Redraw even if the scenario did not change (first draw, resize, a new chart view).
     redraw: bool,
+    /// A whole scenario to start from at the next update (a preset, an import, a link), so that keys
+    /// without a control (road.class while the road is a bump, say) come from it too.
+    pending_base: Option<Scenario>,
+    /// A long update in progress, spread over frames (see [`LONG_RUN_SAMPLES`]).
+    job: Option<PendingJob>,
+    /// An update whose charts are still being drawn, a chart per frame (long runs only).
+    drawing: Option<Drawing>,
     /// The pending debounced URL/storage write (a setTimeout handle) and its callback.
     url_timer: Option<i32>,
     url_writer: Option<Rc<Closure<dyn FnMut()>>>,
@@ -225,6 +246,9 @@ pub fn mount_with(
         pz_view: PzView::SymLog,
         last_edited: None,
         redraw: true,
+        pending_base: None,
+        job: None,
+        drawing: None,
         url_timer: None,
         url_writer: None,
         value_elements: value_elements(root),
@@ -248,7 +272,10 @@ pub fn mount_with(
         let fr = Rc::downgrade(&frame);
         *frame.borrow_mut() = Some(Closure::new(move |t: f64| {
             st.borrow_mut().frame_requested = false;
-            let updated = run_update(&st);
+            let updated = run_update(&st) || continue_job(&st) || {
+                let mut s = st.borrow_mut();
+                continue_draw(&mut s, dom::now_ms() + FRAME_BUDGET_MS)
+            };
             views_tick(&st, t, updated);
             if let Some(fr) = fr.upgrade() {
                 request_frame(&st, &fr);
@@ -337,12 +364,16 @@ pub fn mount_with(
                     return;
                 }
                 let decoded = crate::permalink::decode(&fragment);
-                let root = st.borrow().root.clone();
-                write_controls(&root, &decoded.scenario);
-                {
-                    let mut s = st.borrow_mut();
-                    s.fragment = fragment;
-                    s.dirty = true;
+                load_scenario(&st, decoded.scenario, false);
+                st.borrow_mut().fragment = fragment;
+                if !decoded.errors.is_empty() {
+                    let root = st.borrow().root.clone();
+                    let pairs: Vec<(String, String)> = decoded
+                        .errors
+                        .iter()
+                        .map(|e| (e.field.clone(), e.message.clone()))
+                        .collect();
+                    show_errors(&root, &pairs);
                 }
                 request_frame(&st, &fr);
             });
@@ -363,7 +394,9 @@ pub fn mount_with(
 
 fn request_frame(st: &Rc<RefCell<State>>, frame: &Frame) {
     let mut s = st.borrow_mut();
-    if !(s.dirty || s.views.wants_frame()) || s.frame_requested {
+    if !(s.dirty || s.job.is_some() || s.drawing.is_some() || s.views.wants_frame())
+        || s.frame_requested
+    {
         return;
     }
     if let (Some(win), Some(cb)) = (web_sys::window(), frame.borrow().as_ref()) {
@@ -455,13 +488,20 @@ fn on_click(st: &Rc<RefCell<State>>, ev: &Event) -> bool {
     else {
         return false;
     };
-    let scenario = preset.scenario();
+    load_scenario(st, preset.scenario(), true);
+    true
+}
+
+/// Shows a whole scenario in the controls and makes it the base of the next update.
+fn load_scenario(st: &Rc<RefCell<State>>, scenario: Scenario, push_history: bool) {
     let root = st.borrow().root.clone();
     write_controls(&root, &scenario);
     let mut s = st.borrow_mut();
+    s.pending_base = Some(scenario);
     s.last_edited = None;
     s.dirty = true;
-    true
+    s.redraw = true;
+    s.push_history |= push_history;
 }
 
 /// Shows `scenario` in every control.
@@ -476,7 +516,7 @@ pub(crate) fn write_controls(root: &Element, scenario: &Scenario) {
                     if el.get_attribute("data-role").as_deref() == Some("slider") {
                         input.set_value_as_number(controls::slider_position(&spec.kind, *v));
                     } else {
-                        input.set_value(&format_number(*v));
+                        input.set_value(&exact_text(*v));
                     }
                 }
                 (Raw::Bool(b), Some(input), _) => input.set_checked(*b),
@@ -484,6 +524,17 @@ pub(crate) fn write_controls(root: &Element, scenario: &Scenario) {
                 _ => {}
             }
         }
+    }
+}
+
+/// The short form of a number when it reads back exactly, else its full round-trip form, so that a
+/// link or an imported file is reproduced bit for bit.
+fn exact_text(v: f64) -> String {
+    let short = format_number(v);
+    if short.parse::<f64>() == Ok(v) {
+        short
+    } else {
+        crate::cli::fmt_number(v)
     }
 }
 
@@ -589,8 +640,9 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
     // so one bad box never blocks the other controls.
     let mut result = None;
     let mut engine_ms = 0.0;
+    let base = s.pending_base.take().unwrap_or_else(|| s.scenario.clone());
     for _ in 0..8 {
-        let candidate = match controls::apply(&s.scenario, &values) {
+        let candidate = match controls::apply(&base, &values) {
             Ok(c) if c == s.scenario && !s.redraw => {
                 // Nothing valid changed: keep what is on the screen.
                 show_errors(&root, &errors);
@@ -608,11 +660,11 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
             }
         };
         let te = dom::now_ms();
-        let engine_result = s.engine.update(&candidate).map(|_| ());
+        let engine_result = s.engine.begin(&candidate);
         engine_ms += dom::now_ms() - te;
         match engine_result {
-            Ok(()) => {
-                result = Some(candidate);
+            Ok(job) => {
+                result = Some(job);
                 break;
             }
             Err(e) => {
@@ -641,55 +693,165 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
         }
     }
     show_errors(&root, &errors);
-    let Some(scenario) = result else {
+    let Some(job) = result else {
         return false;
+    };
+    // A newer setting replaces a long run still in progress.
+    s.job = None;
+    if job.samples() > LONG_RUN_SAMPLES {
+        let compute_ms = dom::now_ms() - t0;
+        s.job = Some(PendingJob {
+            job,
+            compute_ms,
+            engine_ms,
+        });
+        drop(s);
+        return continue_job(st);
+    }
+    let te = dom::now_ms();
+    s.engine.finish(job);
+    engine_ms += dom::now_ms() - te;
+    complete_update(&mut s, t0, engine_ms, false);
+    true
+}
+
+/// Advances a staged update by up to one frame's budget, showing its progress; completes it when the
+/// last stage is done. Returns whether the update completed in this call.
+fn continue_job(st: &Rc<RefCell<State>>) -> bool {
+    let mut s = st.borrow_mut();
+    let Some(mut pending) = s.job.take() else {
+        return false;
+    };
+    let start = dom::now_ms();
+    let mut done = pending.job.progress() >= 1.0;
+    while !done && dom::now_ms() - start < FRAME_BUDGET_MS {
+        done = s.engine.step(&mut pending.job);
+    }
+    if done && pending.job.progress() >= 1.0 && dom::now_ms() - start > FRAME_BUDGET_MS / 3.0 {
+        // Commit and draw in the next frame, so that no frame does both.
+        done = false;
+    }
+    pending.compute_ms += dom::now_ms() - start;
+    pending.engine_ms += dom::now_ms() - start;
+    let root = s.root.clone();
+    if !done {
+        let progress = pending.job.progress();
+        if let Some(status) = query(&root, "#status") {
+            let _ = status.set_attribute("data-progress", &format!("{progress:.3}"));
+            status.set_text_content(Some(&format!(
+                "computing {} samples per signal… {:.0} %",
+                pending.job.samples(),
+                100.0 * progress
+            )));
+        }
+        s.job = Some(pending);
+        return false;
+    }
+    let t = dom::now_ms();
+    s.engine.finish(pending.job);
+    let finish_ms = dom::now_ms() - t;
+    if let Some(status) = query(&root, "#status") {
+        let _ = status.remove_attribute("data-progress");
+    }
+    // The compute time of a staged run is the sum of its slices; the wall time is longer.
+    let compute_before = pending.compute_ms + finish_ms;
+    complete_update(
+        &mut s,
+        dom::now_ms() - compute_before,
+        pending.engine_ms + finish_ms,
+        true,
+    );
+    // Complete once the last chart is drawn (possibly in a later frame).
+    s.drawing.is_none()
+}
+
+/// What follows a successful computation: remember the settings, draw, fill the figures, report.
+/// `t0` is when the computation started (for a staged run, now minus the sum of its slices).
+fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: bool) {
+    let root = s.root.clone();
+    let Some(scenario) = s.engine.last().map(|a| a.scenario.clone()) else {
+        return;
     };
     s.scenario = scenario;
     s.redraw = false;
     let tr = dom::now_ms();
-    remember(&mut s);
+    remember(s);
     let t1 = dom::now_ms();
     let remember_ms = t1 - tr;
-    let pz_output = s.pz_output;
-    let pz_view = s.pz_view;
-    {
-        let s = &mut *s;
-        if let Some(a) = s.engine.last() {
-            // The charts size their canvases to the layout, so they are drawn before the figures
-            // change the DOM (reading a size after a DOM change forces a layout, milliseconds per
-            // update). Only the first update fills the figures first: until then they are empty and
-            // the charts would be sized to a taller space than they get.
-            let first = s.updates == 0;
-            s.views.check_sizes |= first;
-            if first {
-                table::render(&root, a);
-                figures::render(&root, a);
-            }
-            s.views.invalidate();
-            views::draw_visible(&root, &mut s.views, a, pz_output, pz_view);
-            if !first {
-                table::render(&root, a);
-                figures::render(&root, a);
-            }
+    let first = s.updates == 0;
+    if let Some(a) = s.engine.last() {
+        // The charts size their canvases to the layout, so they are drawn before the figures change
+        // the DOM (reading a size after a DOM change forces a layout, milliseconds per update). Only the
+        // first update fills the figures first: until then they are empty and the charts would be
+        // sized to a taller space than they get.
+        s.views.check_sizes |= first;
+        if first {
+            table::render(&root, a);
+            figures::render(&root, a);
         }
     }
-    let t2 = dom::now_ms();
+    s.views.invalidate();
+    s.drawing = Some(Drawing {
+        compute_ms: t1 - t0,
+        engine_ms,
+        remember_ms,
+        draw_ms: 0.0,
+        first,
+    });
+    // A long run draws a chart per frame (the first one now); otherwise everything is drawn now.
+    let deadline = if staged { dom::now_ms() } else { f64::INFINITY };
+    continue_draw(s, deadline);
+}
+
+/// The timings of an update whose charts are being drawn.
+#[derive(Debug, Clone, Copy)]
+struct Drawing {
+    compute_ms: f64,
+    engine_ms: f64,
+    remember_ms: f64,
+    draw_ms: f64,
+    first: bool,
+}
+
+/// Draws the visible charts until `deadline`; once all are drawn, fills the figures and the status
+/// line and counts the update. Returns whether the update is complete.
+fn continue_draw(s: &mut State, deadline: f64) -> bool {
+    let Some(mut d) = s.drawing.take() else {
+        return false;
+    };
+    let root = s.root.clone();
+    let (pz_output, pz_view) = (s.pz_output, s.pz_view);
+    let t = dom::now_ms();
+    let mut done = true;
+    if let Some(a) = s.engine.last() {
+        done = views::draw_visible_until(&root, &mut s.views, a, pz_output, pz_view, deadline);
+        if done && !d.first {
+            table::render(&root, a);
+            figures::render(&root, a);
+        }
+    }
+    d.draw_ms += dom::now_ms() - t;
+    if !done {
+        if let Some(status) = query(&root, "#status") {
+            status.set_text_content(Some("drawing…"));
+        }
+        s.drawing = Some(d);
+        return false;
+    }
     s.updates += 1;
     if let Some(status) = query(&root, "#status") {
-        let _ = status.set_attribute("data-compute-ms", &format!("{:.3}", t1 - t0));
-        let _ = status.set_attribute("data-draw-ms", &format!("{:.3}", t2 - t1));
+        let _ = status.set_attribute("data-compute-ms", &format!("{:.3}", d.compute_ms));
+        let _ = status.set_attribute("data-draw-ms", &format!("{:.3}", d.draw_ms));
         let _ = status.set_attribute("data-updates", &s.updates.to_string());
-        let _ = status.set_attribute("data-engine-ms", &format!("{engine_ms:.3}"));
-        let _ = status.set_attribute("data-remember-ms", &format!("{remember_ms:.3}"));
+        let _ = status.set_attribute("data-engine-ms", &format!("{:.3}", d.engine_ms));
+        let _ = status.set_attribute("data-remember-ms", &format!("{:.3}", d.remember_ms));
         if s.updates == 1 {
             // Milliseconds since navigation start, for the start-up budget.
             let _ = status.set_attribute("data-first-draw-ms", &format!("{:.1}", dom::now_ms()));
         }
         status.set_text_content(Some(&format!(
             "computed in {:.1} ms · drawn in {:.1} ms · update {}",
-            t1 - t0,
-            t2 - t1,
-            s.updates
+            d.compute_ms, d.draw_ms, s.updates
         )));
     }
     true
@@ -939,12 +1101,7 @@ fn import_text(st: &Rc<RefCell<State>>, fr: &Frame, text: &str) {
     let root = st.borrow().root.clone();
     match Scenario::from_json(text) {
         Ok(s) => {
-            write_controls(&root, &s);
-            {
-                let mut state = st.borrow_mut();
-                state.dirty = true;
-                state.push_history = true;
-            }
+            load_scenario(st, s, true);
             set_share(&root, "config imported");
             request_frame(st, fr);
         }

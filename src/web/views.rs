@@ -304,11 +304,30 @@ pub fn draw_visible(
     pz_output: Output,
     pz_view: PzView,
 ) {
+    draw_visible_until(root, views, a, pz_output, pz_view, f64::INFINITY);
+}
+
+/// [`draw_visible`], but stops once `deadline` (a `performance.now()` time) has passed and at least one
+/// chart has been drawn; returns whether every visible chart is now drawn. Long runs draw a chart per
+/// frame this way.
+pub fn draw_visible_until(
+    root: &Element,
+    views: &mut Views,
+    a: &Analysis,
+    pz_output: Output,
+    pz_view: PzView,
+    deadline: f64,
+) -> bool {
     let g = views.generation;
+    let mut drew = false;
     for slot in visible(views.view) {
         if views.drawn[*slot as usize] == g {
             continue;
         }
+        if drew && dom::now_ms() > deadline {
+            return false;
+        }
+        drew = true;
         views.drawn[*slot as usize] = g;
         match slot {
             Slot::Travel | Slot::Accel | Slot::Disp => {
@@ -340,6 +359,7 @@ pub fn draw_visible(
             Slot::Car => views.anim_dirty = true,
         }
     }
+    true
 }
 
 fn draw_freq(root: &Element, views: &mut Views, a: &Analysis) {
