@@ -86,6 +86,9 @@ pub struct Style {
     pub font_px: f64,
     /// Light text on a dark background.
     pub dark: bool,
+    /// Draw the legend inside the plot of a time chart. The page shows one legend for all its charts
+    /// instead, so that no legend covers the response to the bump.
+    pub legend: bool,
 }
 
 impl Default for Style {
@@ -94,6 +97,7 @@ impl Default for Style {
             scale: 1.0,
             font_px: 13.0,
             dark: false,
+            legend: true,
         }
     }
 }
@@ -861,16 +865,29 @@ fn legend<DB: DrawingBackend>(
     let corners = [(right, pad), (pad, pad), (right, bottom), (pad, bottom)];
     // A marker or line this close to the box counts as covered.
     let near = style.px(8.0);
+    // Lines as well as their vertices: a steep stretch of a curve (the bump response) has few vertices
+    // but crosses the box all the same, so each segment between consecutive points is sampled too.
+    let inside = |x: f64, y: f64, x0: f64, y0: f64| {
+        x >= x0 - near && x <= x0 + box_w + near && y >= y0 - near && y <= y0 + box_h + near
+    };
     let covered = |&(x0, y0): &(f64, f64)| {
-        pixels
+        let vertices = pixels
             .iter()
-            .filter(|(x, y)| {
-                *x >= x0 - near
-                    && *x <= x0 + box_w + near
-                    && *y >= y0 - near
-                    && *y <= y0 + box_h + near
+            .filter(|(x, y)| inside(*x, *y, x0, y0))
+            .count();
+        let crossings = pixels
+            .windows(2)
+            .filter(|w| {
+                let ((xa, ya), (xb, yb)) = (w[0], w[1]);
+                // Consecutive points of one series are close in x; a jump back marks a new series.
+                (xb - xa).abs() <= near
+                    && (1..8).any(|k| {
+                        let t = k as f64 / 8.0;
+                        inside(xa + t * (xb - xa), ya + t * (yb - ya), x0, y0)
+                    })
             })
-            .count()
+            .count();
+        vertices + crossings
     };
     let (x0, y0) = corners
         .iter()
@@ -1108,7 +1125,9 @@ pub fn draw_time<DB: DrawingBackend>(
         colour: ROAD_COLOUR,
         swatch: Swatch::Line { dashed: false },
     });
-    legend(&plot, &entries, style, &drawn)?;
+    if style.legend {
+        legend(&plot, &entries, style, &drawn)?;
+    }
     Ok(layout)
 }
 

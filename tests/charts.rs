@@ -740,11 +740,13 @@ fn every_chart_survives_tiny_areas_and_flat_data() {
             scale: 2.0,
             font_px: 14.0,
             dark: true,
+            legend: true,
         },
         Style {
             scale: f64::NAN,
             font_px: -3.0,
             dark: false,
+            legend: false,
         },
     ];
     for (w, h) in [

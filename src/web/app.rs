@@ -172,7 +172,8 @@ fn shell_markup() -> String {
                 s.label()
             )
         })
-        .collect();
+        .collect::<String>()
+        + "<span class=\"key key-road\"><i class=\"swatch road\"></i>road zr</span>";
     format!(
         r#"<header class="top">
   <h1>Sprung <small>active-suspension lab</small></h1>

@@ -333,8 +333,14 @@ pub fn draw_visible_until(
             Slot::Travel | Slot::Accel | Slot::Disp => {
                 let i = *slot as usize;
                 let (id, _, o) = TIME_CHARTS[i];
-                views.time_layouts[i] =
-                    draw_on(root, id, |area, st| charts::draw_time(area, a, o, st, None));
+                // The page's one legend (in the header) stands for all time charts.
+                views.time_layouts[i] = draw_on(root, id, |area, st| {
+                    let st = Style {
+                        legend: false,
+                        ..*st
+                    };
+                    charts::draw_time(area, a, o, &st, None)
+                });
                 views.anim_dirty = true;
             }
             Slot::Poles => {

@@ -312,6 +312,36 @@ if (measure) {
     if (g.compute_median_ms > 2) fail(`${group}: median compute ${g.compute_median_ms} ms > 2 ms budget`);
     if (g.total_worst_ms > 16) fail(`${group}: worst compute+draw ${g.total_worst_ms} ms > 16 ms budget`);
   }
+  // A long run (60 s at 0.1 ms: 600 001 samples per signal) must not freeze the page: it is computed a
+  // stage per frame and drawn a chart per frame, and shows its progress.
+  await page.goto(base + '#v=1&duration=60&dt=0.0001', { waitUntil: 'load' });
+  await page.reload({ waitUntil: 'load' });
+  await page.waitForFunction(() => document.querySelector('#status')?.dataset.warm === '1', null, { timeout: 60000 });
+  const long = [];
+  for (let i = 0; i < 5; i++) {
+    long.push(await page.evaluate(async (i) => {
+      const s = document.querySelector('input[name="road.height"][data-role=slider]');
+      const st = document.querySelector('#status');
+      const before = Number(st.dataset.updates);
+      s.value = String(0.05 + 0.005 * i);
+      s.dispatchEvent(new Event('input', { bubbles: true }));
+      const t0 = performance.now();
+      let last = t0, worst = 0, progress = false, frames = 0;
+      while (Number(st.dataset.updates) === before && frames < 600) {
+        await new Promise((r) => requestAnimationFrame(r));
+        const now = performance.now();
+        worst = Math.max(worst, now - last);
+        last = now;
+        frames++;
+        if (st.dataset.progress !== undefined || st.textContent.startsWith('computing') || st.textContent.startsWith('drawing')) progress = true;
+      }
+      return { wall_ms: performance.now() - t0, worst_frame_ms: worst, frames, progress };
+    }, i));
+  }
+  const worstFrame = Math.max(...long.map((r) => r.worst_frame_ms));
+  report.long_run = { runs: long, worst_frame_ms: worstFrame, median_wall_ms: quantile(long.map((r) => r.wall_ms), 0.5) };
+  console.log(`long run (60 s at 0.1 ms): median wall ${report.long_run.median_wall_ms.toFixed(0)} ms over ${long[0].frames}+ frames, worst frame ${worstFrame.toFixed(0)} ms, progress shown: ${long.every((r) => r.progress)}`);
+  if (!long.every((r) => r.progress) && worstFrame > 100) fail(`long run: a frame of ${worstFrame} ms without progress shown`);
   errors.forEach((e) => fail(`measure: console error: ${e}`));
   await context.close();
 }
