@@ -9,6 +9,12 @@ export CARGO_TERM_COLOR=never
 
 step() { printf '\n==> %s\n' "$*"; }
 
+# Test runs are also logged, to print one total at the end.
+mkdir -p target
+summary=target/test-summary.log
+: >"$summary"
+tests() { "$@" 2>&1 | tee -a "$summary"; }
+
 step "tools"
 scripts/ensure-tools.sh
 
@@ -24,16 +30,16 @@ cargo clippy --target wasm32-unknown-unknown --test web -- -D warnings
 cargo clippy --target wasm32-unknown-unknown --test web_share -- -D warnings
 
 step "native tests"
-cargo test
+tests cargo test
 
 step "fuzz campaign (release, >= 1e5 cases, bounded time)"
-cargo test --release --test fuzz_campaign -- --nocapture
+tests cargo test --release --test fuzz_campaign -- --nocapture
 
 step "browser tests (wasm-bindgen-test, headless Chromium)"
 export CHROMEDRIVER=${CHROMEDRIVER:-/usr/bin/chromedriver}
 export WASM_BINDGEN_TEST_TIMEOUT=${WASM_BINDGEN_TEST_TIMEOUT:-120}
-cargo test --target wasm32-unknown-unknown --test web
-cargo test --target wasm32-unknown-unknown --test web_share
+tests cargo test --target wasm32-unknown-unknown --test web
+tests cargo test --target wasm32-unknown-unknown --test web_share
 
 step "native CLI for the page check (export -> sprung metrics)"
 cargo build --release --bin sprung
@@ -42,3 +48,6 @@ step "page-level check (trunk build --release, headless Chromium)"
 scripts/page-check.sh
 
 step "all tests passed"
+grep -oE 'test result: [a-zA-Z]+\. [0-9]+ passed; [0-9]+ failed' "$summary" |
+  awk '{ p += $4; f += $6 } END { printf "sprung: %d passed, %d failed\n", p, f }'
+
