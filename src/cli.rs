@@ -43,12 +43,15 @@ COMMANDS:
                and the differences from the paper (--format text, the default, or json)
     freq       frequency response of the three suspensions as CSV (sprung::freq::freq_csv)
     sweep      robustness sweep as CSV (sprung::sweep::sweep_csv)
+    svg        one of the page's charts as SVG, drawn by the same code as the page's canvas:
+               --chart travel (default), body_accel, body_disp or poles
     help       this text
 
 OPTIONS:
     --config FILE    a JSON scenario (every key optional: a missing key takes the paper's value;
                      unknown keys are errors). Without it, the paper's nominal case.
     --format FMT     report only: text (default) or json
+    --chart NAME     svg only: travel, body_accel, body_disp or poles
     -h, --help       this text
 
 REPORT SCENARIOS:
@@ -95,6 +98,7 @@ struct Args {
     command: Option<String>,
     config: Option<String>,
     format: Option<Format>,
+    chart: Option<String>,
     help: bool,
 }
 
@@ -103,6 +107,7 @@ fn parse_args(args: Vec<String>) -> std::result::Result<Args, Failure> {
         command: None,
         config: None,
         format: None,
+        chart: None,
         help: false,
     };
     let mut it = args.into_iter();
@@ -113,6 +118,10 @@ fn parse_args(args: Vec<String>) -> std::result::Result<Args, Failure> {
         };
         match flag.as_str() {
             "-h" | "--help" => parsed.help = true,
+            "--chart" => match inline.or_else(|| it.next()) {
+                Some(v) => parsed.chart = Some(v),
+                None => return Err(Failure::Input(format!("{flag} needs a value"))),
+            },
             "--config" | "--format" => {
                 let value = match inline.or_else(|| it.next()) {
                     Some(v) => v,
@@ -201,15 +210,20 @@ fn dispatch(a: &Args, out: &mut dyn Write) -> std::result::Result<(), Failure> {
     }
     let Some(command) = a.command.as_deref() else {
         return Err(Failure::Input(
-            "missing command: one of lqr, simulate, metrics, poles, report, freq, sweep (try 'sprung --help')".into(),
+            "missing command: one of lqr, simulate, metrics, poles, report, freq, sweep, svg (try 'sprung --help')".into(),
         ));
     };
-    const COMMANDS: [&str; 7] = [
-        "lqr", "simulate", "metrics", "poles", "report", "freq", "sweep",
+    const COMMANDS: [&str; 8] = [
+        "lqr", "simulate", "metrics", "poles", "report", "freq", "sweep", "svg",
     ];
     if !COMMANDS.contains(&command) {
         return Err(Failure::Input(format!(
             "unknown command '{command}' (try 'sprung --help')"
+        )));
+    }
+    if a.chart.is_some() && command != "svg" {
+        return Err(Failure::Input(format!(
+            "--chart applies only to svg, not to {command}"
         )));
     }
     if a.format.is_some() && command != "report" {
@@ -243,9 +257,40 @@ fn dispatch(a: &Args, out: &mut dyn Write) -> std::result::Result<(), Failure> {
         }
         "freq" => out.write_all(crate::freq::freq_csv(&scenario)?.as_bytes())?,
         "sweep" => out.write_all(crate::sweep::sweep_csv(&scenario)?.as_bytes())?,
+        "svg" => {
+            let svg = chart_svg(
+                &Analysis::run(&scenario)?,
+                a.chart.as_deref().unwrap_or("travel"),
+            )
+            .map_err(Failure::Input)?;
+            out.write_all(svg.as_bytes())?;
+        }
         other => return Err(Failure::Input(format!("unknown command '{other}'"))),
     }
     Ok(())
+}
+
+/// One of the page's charts as SVG, drawn by the same code as the canvas (`--chart`: travel,
+/// body_accel, body_disp, or poles — the pole-zero map of the travel zeros).
+pub fn chart_svg(a: &Analysis, chart: &str) -> std::result::Result<String, String> {
+    use crate::charts::{self, PzView, Style};
+    let style = Style::default();
+    let drawn = match chart {
+        "poles" => charts::to_svg(800, 640, |area| {
+            charts::draw_pole_zero(area, a, Output::Travel, &style, PzView::SymLog).map(|_| ())
+        }),
+        key => match Output::from_key(key).filter(|o| Output::PAPER.contains(o)) {
+            Some(o) => charts::to_svg(960, 540, |area| {
+                charts::draw_time(area, a, o, &style, None).map(|_| ())
+            }),
+            None => {
+                return Err(format!(
+                    "--chart must be travel, body_accel, body_disp or poles, got '{key}'"
+                ))
+            }
+        },
+    };
+    drawn.map_err(|e| format!("svg: {e}"))
 }
 
 fn write_json<T: Serialize>(out: &mut dyn Write, value: &T) -> std::result::Result<(), Failure> {

@@ -7,7 +7,7 @@
 //! to working precision. The answer is accepted only if the closed loop is stable and the residual is
 //! small relative to the size of the terms that make it up.
 
-use nalgebra::{Complex, DMatrix};
+use nalgebra::DMatrix;
 
 use crate::error::{Error, Result};
 use crate::lti::eigenvalues;
@@ -48,14 +48,22 @@ pub fn check_stabilisable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<()> {
         if lambda.re < -1e-12 * scale {
             continue;
         }
-        let mut m = DMatrix::<Complex<f64>>::zeros(n, n + b.ncols());
+        // [A − λI, B] in real arithmetic: X + iY ↦ [[X, −Y], [Y, X]] has the singular values of
+        // X + iY, each twice, so its smallest one is the complex matrix's (no complex SVD needed).
+        let m_cols = n + b.ncols();
+        let mut m = DMatrix::<f64>::zeros(2 * n, 2 * m_cols);
         for i in 0..n {
             for j in 0..n {
-                m[(i, j)] = Complex::new(a[(i, j)], 0.0);
+                let x = a[(i, j)] - if i == j { lambda.re } else { 0.0 };
+                m[(i, j)] = x;
+                m[(n + i, m_cols + j)] = x;
             }
-            m[(i, i)] -= lambda;
+            // Y = [−Im λ·I, 0]
+            m[(i, m_cols + i)] = lambda.im;
+            m[(n + i, i)] = -lambda.im;
             for j in 0..b.ncols() {
-                m[(i, n + j)] = Complex::new(b[(i, j)], 0.0);
+                m[(i, n + j)] = b[(i, j)];
+                m[(n + i, m_cols + n + j)] = b[(i, j)];
             }
         }
         let sv = m.singular_values();
@@ -263,4 +271,43 @@ pub fn care(
         sign_iterations,
         newton_steps,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_uncontrollable_unstable_mode_is_reported_real_or_complex() {
+        // Real: the mode at +1 is not moved by B.
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, -1.0]);
+        let b = DMatrix::from_column_slice(2, 1, &[0.0, 1.0]);
+        match check_stabilisable(&a, &b) {
+            Err(Error::NotStabilisable { re, im }) => {
+                assert!((re - 1.0).abs() < 1e-12 && im == 0.0)
+            }
+            other => panic!("{other:?}"),
+        }
+        // Complex: the pair 0.1 ± 1j is not moved by B.
+        #[rustfmt::skip]
+        let a = DMatrix::from_row_slice(3, 3, &[
+            0.1, 1.0, 0.0,
+            -1.0, 0.1, 0.0,
+            0.0, 0.0, -1.0,
+        ]);
+        let b = DMatrix::from_column_slice(3, 1, &[0.0, 0.0, 1.0]);
+        match check_stabilisable(&a, &b) {
+            Err(Error::NotStabilisable { re, im }) => {
+                assert!((re - 0.1).abs() < 1e-12 && (im.abs() - 1.0).abs() < 1e-12)
+            }
+            other => panic!("{other:?}"),
+        }
+        // The same pair, now driven: stabilisable.
+        let b = DMatrix::from_column_slice(3, 1, &[1.0, 0.0, 1.0]);
+        assert!(check_stabilisable(&a, &b).is_ok());
+        let q = DMatrix::identity(3, 3);
+        let r = DMatrix::from_element(1, 1, 1.0);
+        let sol = care(&a, &b, &q, &r).unwrap();
+        assert!(sol.relative_residual < 1e-12);
+    }
 }

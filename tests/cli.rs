@@ -1005,3 +1005,33 @@ fn metrics_prints_the_figures_table() {
         "format on metrics",
     );
 }
+
+/// `sprung svg` draws the page's charts with the same code on plotters' SVG backend: one polyline per
+/// suspension and the road on a time chart, one × per closed-loop pole on the pole-zero map.
+#[test]
+fn svg_charts_come_from_the_same_drawing_code() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_sprung"))
+        .args(["svg", "--chart", "body_disp"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let svg = String::from_utf8(out.stdout).unwrap();
+    assert!(svg.starts_with("<svg"), "{}", &svg[..40.min(svg.len())]);
+    assert!(
+        svg.matches("<polyline").count() >= 4,
+        "three suspensions and the road"
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_sprung"))
+        .args(["svg", "--chart", "poles"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_sprung"))
+        .args(["svg", "--chart", "<img src=x>"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let msg = String::from_utf8(bad.stderr).unwrap();
+    assert_eq!(msg.lines().count(), 1);
+    assert!(msg.contains("--chart"), "{msg}");
+}

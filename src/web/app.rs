@@ -11,17 +11,10 @@ use super::dom::{self, as_input, as_select, attr_sel, query, query_all};
 use super::table;
 use super::{figures, views};
 use crate::analysis::{Analysis, Engine};
-use crate::charts::{self, PzView, Style};
+use crate::charts::PzView;
 use crate::closed_loop::Output;
 use crate::controls::{self, format_number, Kind, Raw};
 use crate::scenario::{Preset, Scenario};
-
-/// The time charts, by canvas id.
-const TIME_CHARTS: [(&str, Output); 3] = [
-    ("chart-travel", Output::Travel),
-    ("chart-accel", Output::BodyAccel),
-    ("chart-disp", Output::BodyDisp),
-];
 
 /// How the app ties itself to the page.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -186,7 +179,6 @@ fn shell_markup() -> String {
     <input type="file" id="import-file" accept="application/json,.json" hidden>
     <button type="button" data-action="csv" title="the time responses, same columns as sprung simulate">Download CSV</button>
     <button type="button" data-action="png" title="each chart as PNG">Download PNG</button>
-    <button type="button" data-action="svg" title="each chart as SVG, drawn by the same code">Download SVG</button>
   </nav>
   <output id="share" aria-live="polite"></output>
   <output id="status" data-compute-ms="" data-draw-ms="" data-updates="0" aria-live="polite">starting…</output>
@@ -983,15 +975,9 @@ fn on_action(st: &Rc<RefCell<State>>, ev: &Event) {
         return;
     };
     let action = button.get_attribute("data-action").unwrap_or_default();
-    let (root, scenario, analysis, pz_output, pz_view) = {
+    let (root, scenario) = {
         let s = st.borrow();
-        (
-            s.root.clone(),
-            s.scenario.clone(),
-            s.engine.last().cloned(),
-            s.pz_output,
-            s.pz_view,
-        )
+        (s.root.clone(), s.scenario.clone())
     };
     let result: Result<(), JsValue> = match action.as_str() {
         "copy-link" => {
@@ -1018,14 +1004,13 @@ fn on_action(st: &Rc<RefCell<State>>, ev: &Event) {
             }
             Ok(())
         }
-        "csv" => match &analysis {
-            Some(a) => download(
-                "sprung-simulate.csv",
-                "text/csv",
-                &crate::cli::simulate_csv(a),
-            ),
-            None => Ok(()),
-        },
+        "csv" => {
+            let csv = st.borrow().engine.last().map(crate::cli::simulate_csv);
+            match csv {
+                Some(text) => download("sprung-simulate.csv", "text/csv", &text),
+                None => Ok(()),
+            }
+        }
         "png" => {
             for id in ["chart-travel", "chart-accel", "chart-disp", "chart-poles"] {
                 if let Some(c) = canvas(&root, id) {
@@ -1035,28 +1020,6 @@ fn on_action(st: &Rc<RefCell<State>>, ev: &Event) {
                             &url,
                         );
                     }
-                }
-            }
-            Ok(())
-        }
-        "svg" => {
-            if let Some(a) = &analysis {
-                for (id, output) in TIME_CHARTS {
-                    if let Ok(svg) = charts::to_svg(900, 500, |area| {
-                        charts::draw_time(area, a, output, &Style::default(), None).map(|_| ())
-                    }) {
-                        let _ = download(
-                            &format!("sprung-{}.svg", id.trim_start_matches("chart-")),
-                            "image/svg+xml",
-                            &svg,
-                        );
-                    }
-                }
-                if let Ok(svg) = charts::to_svg(700, 600, |area| {
-                    charts::draw_pole_zero(area, a, pz_output, &Style::default(), pz_view)
-                        .map(|_| ())
-                }) {
-                    let _ = download("sprung-poles.svg", "image/svg+xml", &svg);
                 }
             }
             Ok(())
