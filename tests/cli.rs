@@ -9,17 +9,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use serde_json::Value;
 use sprung::{Analysis, Scenario};
 
+mod common;
+use common::{data, json, nums, pairs};
+
 const BIN: &str = env!("CARGO_BIN_EXE_sprung");
-
-fn data(path: &str) -> String {
-    let p = format!("{}/{path}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{p}: {e}"))
-}
-
-fn json(path: &str) -> Value {
-    // Python's json writes NaN, which is not JSON.
-    serde_json::from_str(&data(path).replace("NaN", "null")).unwrap()
-}
 
 /// A config file in the temp dir, removed on drop.
 struct TempFile(std::path::PathBuf);
@@ -71,22 +64,6 @@ fn sprung_with(config: &str, args: &[&str]) -> Run {
 fn ok(r: &Run) {
     assert_eq!(r.code, Some(0), "stderr: {}", r.stderr);
     assert!(r.stderr.is_empty(), "stderr: {}", r.stderr);
-}
-
-fn nums(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
-
-fn pairs(v: &Value) -> Vec<(f64, f64)> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
-        .collect()
 }
 
 /// Every root of `want` has its own root of `ours` within `rel` × the largest modulus (at least 1).

@@ -1,31 +1,9 @@
 //! The core against the independent reference data in `tests/data/` (SciPy; see `tests/data/REFERENCE.md`).
 #![allow(clippy::needless_range_loop)] // indices pair our arrays with the reference JSON
 
-use serde_json::Value;
+mod common;
+use common::{load, nums, pairs};
 use sprung::{Analysis, Output, Scenario, Suspension};
-
-fn load(name: &str) -> Value {
-    let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    // Python's json writes NaN, which is not JSON.
-    serde_json::from_str(&text.replace("NaN", "null")).unwrap()
-}
-
-fn nums(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
-
-fn pairs(v: &Value) -> Vec<(f64, f64)> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
-        .collect()
-}
 
 fn nominal() -> Analysis {
     Analysis::run(&Scenario::default()).unwrap()

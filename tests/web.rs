@@ -4,81 +4,17 @@
 #![cfg(target_arch = "wasm32")]
 
 use sprung::closed_loop::{Output, Suspension};
-use sprung::web::{mount, App};
 use sprung::{Analysis, Scenario};
 use wasm_bindgen::JsCast;
 use wasm_bindgen_test::*;
 use web_sys::{
-    CanvasRenderingContext2d, Element, Event, EventInit, HtmlCanvasElement, HtmlElement,
-    HtmlInputElement,
+    CanvasRenderingContext2d, Element, HtmlCanvasElement, HtmlElement, HtmlInputElement,
 };
 
+mod browser;
+use browser::*;
+
 wasm_bindgen_test_configure!(run_in_browser);
-
-fn document() -> web_sys::Document {
-    web_sys::window().unwrap().document().unwrap()
-}
-
-/// Mounts a fresh app (with the page's stylesheet) in a 1280×800 box.
-fn fresh_app(initial: Scenario) -> (Element, App) {
-    let doc = document();
-    if doc.get_element_by_id("sprung-test-style").is_none() {
-        let style = doc.create_element("style").unwrap();
-        style.set_id("sprung-test-style");
-        style.set_text_content(Some(include_str!("../www/style.css")));
-        doc.head().unwrap().append_child(&style).unwrap();
-    }
-    let root = doc.create_element("div").unwrap();
-    root.set_attribute("style", "width:1280px;height:800px;position:relative")
-        .unwrap();
-    doc.body().unwrap().append_child(&root).unwrap();
-    let app = mount(&root, initial).unwrap();
-    (root, app)
-}
-
-fn q(root: &Element, sel: &str) -> Element {
-    root.query_selector(sel)
-        .unwrap()
-        .unwrap_or_else(|| panic!("no element {sel}"))
-}
-
-fn number_box(root: &Element, path: &str) -> HtmlInputElement {
-    q(root, &format!("input[name=\"{path}\"][data-role=number]"))
-        .dyn_into()
-        .unwrap()
-}
-
-fn slider(root: &Element, path: &str) -> HtmlInputElement {
-    q(root, &format!("input[name=\"{path}\"][data-role=slider]"))
-        .dyn_into()
-        .unwrap()
-}
-
-fn fire(el: &Element, kind: &str) {
-    let init = EventInit::new();
-    init.set_bubbles(true);
-    let ev = Event::new_with_event_init_dict(kind, &init).unwrap();
-    el.dispatch_event(&ev).unwrap();
-}
-
-/// Types a value into a number box as a user does (input event, then change).
-fn type_into(root: &Element, path: &str, text: &str) {
-    let b = number_box(root, path);
-    b.set_value(text);
-    fire(&b, "input");
-    fire(&b, "change");
-}
-
-/// Waits for the next animation frame (the app's own rAF runs first, as it was requested earlier).
-async fn next_frame() {
-    let promise = js_sys::Promise::new(&mut |resolve, _| {
-        web_sys::window()
-            .unwrap()
-            .request_animation_frame(&resolve)
-            .unwrap();
-    });
-    wasm_bindgen_futures::JsFuture::from(promise).await.unwrap();
-}
 
 fn status_updates(root: &Element) -> u32 {
     q(root, "#status")

@@ -6,11 +6,14 @@
 
 use sprung::closed_loop::{Output, Suspension};
 use sprung::permalink;
-use sprung::web::{mount, App};
+use sprung::web::App;
 use sprung::{Analysis, Scenario};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
-use web_sys::{Element, Event, EventInit, HtmlInputElement, HtmlSelectElement};
+use web_sys::{Element, HtmlInputElement, HtmlSelectElement};
+
+mod browser;
+use browser::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
 
@@ -21,58 +24,12 @@ const PAYLOADS: [&str; 3] = [
     "\"><svg onload=window.__pwned=1>",
 ];
 
-fn document() -> web_sys::Document {
-    web_sys::window().unwrap().document().unwrap()
-}
-
-fn fresh_app(initial: Scenario) -> (Element, App) {
-    let doc = document();
-    if doc.get_element_by_id("sprung-test-style").is_none() {
-        let style = doc.create_element("style").unwrap();
-        style.set_id("sprung-test-style");
-        style.set_text_content(Some(include_str!("../www/style.css")));
-        doc.head().unwrap().append_child(&style).unwrap();
-    }
-    let root = doc.create_element("div").unwrap();
-    root.set_attribute("style", "width:1280px;height:800px;position:relative")
-        .unwrap();
-    doc.body().unwrap().append_child(&root).unwrap();
-    let app = mount(&root, initial).unwrap();
-    (root, app)
-}
-
-fn q(root: &Element, sel: &str) -> Element {
-    root.query_selector(sel)
-        .unwrap()
-        .unwrap_or_else(|| panic!("no element {sel}"))
-}
-
-fn input(root: &Element, path: &str, role: &str) -> HtmlInputElement {
-    q(root, &format!("input[name=\"{path}\"][data-role={role}]"))
-        .dyn_into()
-        .unwrap()
-}
-
-fn fire(el: &Element, kind: &str) {
-    let init = EventInit::new();
-    init.set_bubbles(true);
-    let ev = Event::new_with_event_init_dict(kind, &init).unwrap();
-    el.dispatch_event(&ev).unwrap();
-}
-
 /// Moves a slider as a user does (input events while dragging, change on release).
 fn drag(root: &Element, path: &str, position: f64) {
     let s = input(root, path, "slider");
     s.set_value_as_number(position);
     fire(&s, "input");
     fire(&s, "change");
-}
-
-fn type_into(root: &Element, path: &str, text: &str) {
-    let b = input(root, path, "number");
-    b.set_value(text);
-    fire(&b, "input");
-    fire(&b, "change");
 }
 
 fn toggle(root: &Element, path: &str, on: bool) {
@@ -89,16 +46,6 @@ fn choose(root: &Element, path: &str, value: &str) {
     s.set_value(value);
     fire(&s, "input");
     fire(&s, "change");
-}
-
-async fn next_frame() {
-    let promise = js_sys::Promise::new(&mut |resolve, _| {
-        web_sys::window()
-            .unwrap()
-            .request_animation_frame(&resolve)
-            .unwrap();
-    });
-    wasm_bindgen_futures::JsFuture::from(promise).await.unwrap();
 }
 
 /// The text of `sel` under `root`.
