@@ -22,6 +22,15 @@ done
 export PATH="$HOME/.cargo/bin:$PATH"
 say() { echo "ensure-tools: $*" >&2; }
 
+# fmt and clippy run first in scripts/test.sh (a minimal rustup profile lacks them; this is a no-op
+# when they are there).
+for component in rustfmt clippy; do
+  if ! rustup component list --installed 2>/dev/null | grep -q "^$component"; then
+    say "adding the rustup component $component"
+    rustup component add "$component"
+  fi
+done
+
 if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
   say "adding the wasm32-unknown-unknown target"
   rustup target add wasm32-unknown-unknown
@@ -69,6 +78,11 @@ if ! command -v npm >/dev/null 2>&1; then
   [ "$(id -u)" = 0 ] || SUDO=sudo
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq nodejs npm >/dev/null
+fi
+node_major=$(node -e 'console.log(process.versions.node.split(".")[0])' 2>/dev/null || echo 0)
+if [ "$node_major" -lt 20 ]; then
+  say "Node.js 20 or newer is needed (playwright-core 1.66 and binaryen 132 require it); found major version $node_major"
+  exit 1
 fi
 if [ ! -x tests/page/node_modules/.bin/wasm-opt ] || [ ! -d tests/page/node_modules/playwright-core ] \
    || [ tests/page/package-lock.json -nt tests/page/node_modules/.package-lock.json ]; then

@@ -181,7 +181,8 @@ pub fn siso_zeros(
 pub fn damping(p: Complex<f64>) -> (f64, f64) {
     let wn = p.norm();
     if wn == 0.0 {
-        (-1.0_f64.copysign(p.re).max(-1.0), 0.0)
+        // A pole at the origin: ζ = −cos(arg p) = −1, as MATLAB's damp() reports it.
+        (-1.0, 0.0)
     } else {
         (-p.re / wn, wn)
     }

@@ -117,7 +117,11 @@ pub fn analyse(cl: &ClosedLoop) -> Result<PoleZero> {
                 .map(|z: Complex<f64>| Zero {
                     re: z.re,
                     im: z.im,
-                    cancels_pole: ev.iter().any(|p| (p - z).norm() <= CANCEL_TOL * scale),
+                    // Relative to the size of the pair, with a floor at rounding level of the
+                    // loop's largest pole (so a pole and a zero both at the origin count).
+                    cancels_pole: ev.iter().any(|p| {
+                        (p - z).norm() <= CANCEL_TOL * p.norm().max(z.norm()).max(1e-3 * scale)
+                    }),
                 })
                 .collect()
         });

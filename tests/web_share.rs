@@ -353,3 +353,25 @@ async fn an_exported_config_imports_back_to_the_same_figures() {
         q(&root_b, "#metrics").inner_html()
     );
 }
+
+/// A file that parses but cannot be computed (gains so stiff that the discretisation overflows) shows a
+/// message and changes nothing: the controls go back to the settings on the screen, so the next slider
+/// move does not fail on the imported value.
+#[wasm_bindgen_test]
+async fn an_import_that_cannot_be_computed_changes_nothing() {
+    let (root, app) = fresh_app(Scenario::default());
+    next_frame().await;
+    let before = app.analysis().unwrap();
+    let updates = app.updates();
+    choose_file(&root, r#"{"pid": {"body": {"kp": 1e40}}}"#);
+    imported(&root, &app, updates).await;
+    assert!(!text(&root, "#error").is_empty(), "no message");
+    assert_eq!(app.analysis().unwrap(), before);
+    assert_eq!(input(&root, "pid.body.kp", "number").value(), "320000");
+    // The page still works.
+    type_into(&root, "road.height", "0.05");
+    next_frame().await;
+    next_frame().await;
+    assert_eq!(app.scenario().road.height, 0.05);
+    assert_eq!(app.scenario().pid.body.kp, 3.2e5);
+}

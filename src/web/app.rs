@@ -633,11 +633,15 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
     // so one bad box never blocks the other controls.
     let mut result = None;
     let mut engine_ms = 0.0;
-    let base = s.pending_base.take().unwrap_or_else(|| s.scenario.clone());
+    let loaded = s.pending_base.take();
+    let from_whole_scenario = loaded.is_some();
+    let base = loaded.unwrap_or_else(|| s.scenario.clone());
     for _ in 0..8 {
         let candidate = match controls::apply(&base, &values) {
             Ok(c) if c == s.scenario && !s.redraw => {
-                // Nothing valid changed: keep what is on the screen.
+                // Nothing valid changed: keep what is on the screen, and drop a long run still
+                // computing a setting the controls no longer show.
+                s.job = None;
                 show_errors(&root, &errors);
                 return false;
             }
@@ -687,6 +691,11 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
     }
     show_errors(&root, &errors);
     let Some(job) = result else {
+        if from_whole_scenario {
+            // An imported file or a link that cannot be computed changes nothing: the controls go
+            // back to the settings on the screen (the message stays).
+            write_controls(&root, &s.scenario);
+        }
         return false;
     };
     // A newer setting replaces a long run still in progress.
