@@ -10,7 +10,7 @@ use serde_json::Value;
 use sprung::{Analysis, Scenario};
 
 mod common;
-use common::{data, json, nums, pairs};
+use common::{data, json, nums, pairs, Rng};
 
 const BIN: &str = env!("CARGO_BIN_EXE_sprung");
 
@@ -847,25 +847,6 @@ fn freq_and_sweep_print_the_library_csv() {
 }
 
 // ------------------------------------------------------------------- metrics and exported configs
-
-/// splitmix64, for reproducible random scenarios without a test framework.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        10f64.powf(lo.log10() + (hi.log10() - lo.log10()) * self.unit())
-    }
-}
 
 /// A valid scenario with full-precision values everywhere (at most `max_steps` steps).
 fn random_scenario(r: &mut Rng, max_steps: usize) -> Scenario {

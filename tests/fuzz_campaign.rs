@@ -21,6 +21,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
+mod common;
+use common::{set_dotted, Rng};
 use serde_json::{json, Map, Value};
 use sprung::controls::{self, Raw};
 use sprung::permalink;
@@ -64,35 +66,7 @@ const PAYLOADS: &[&str] = &[
     "constructor",
 ];
 
-/// splitmix64: small, fast and the same everywhere.
-struct Rng(u64);
-
 impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn chance(&mut self, p: f64) -> bool {
-        self.unit() < p
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        10f64.powf(self.uniform(lo.log10(), hi.log10()))
-    }
-    fn pick<T: Clone>(&mut self, xs: &[T]) -> T {
-        xs[self.below(xs.len())].clone()
-    }
     /// Numbers that break naive code.
     fn hostile_number(&mut self) -> f64 {
         match self.below(20) {
@@ -180,40 +154,6 @@ fn schema_paths() -> Vec<String> {
         &mut out,
     );
     out
-}
-
-fn set_path(root: &mut Value, path: &str, value: Value) {
-    let segs: Vec<&str> = path.split('.').collect();
-    let Some((last, init)) = segs.split_last() else {
-        return;
-    };
-    let mut cur = root;
-    for seg in init {
-        if !cur.is_object() && !cur.is_array() {
-            *cur = json!({});
-        }
-        cur = match cur {
-            Value::Array(a) => match seg.parse::<usize>() {
-                Ok(i) if i < a.len() => &mut a[i],
-                _ => return,
-            },
-            Value::Object(m) => m.entry(seg.to_string()).or_insert(json!({})),
-            _ => return,
-        };
-    }
-    match cur {
-        Value::Object(m) => {
-            m.insert(last.to_string(), value);
-        }
-        Value::Array(a) => {
-            if let Ok(i) = last.parse::<usize>() {
-                if i < a.len() {
-                    a[i] = value;
-                }
-            }
-        }
-        other => *other = json!({ last.to_string(): value }),
-    }
 }
 
 fn remove_path(root: &mut Value, path: &str) {
@@ -513,22 +453,22 @@ fn hostile_config(r: &mut Rng, paths: &[String]) -> String {
                         m.insert(name, val);
                     }
                 } else {
-                    set_path(&mut v, &format!("{parent}.{name}"), val);
+                    set_dotted(&mut v, &format!("{parent}.{name}"), val);
                 }
             }
             2 => {
                 let p = r.pick(&["road.kind", "road.class"]);
-                set_path(&mut v, p, Value::String(r.pick(PAYLOADS).to_string()));
+                set_dotted(&mut v, p, Value::String(r.pick(PAYLOADS).to_string()));
             }
             3 => {
                 let p = r.pick(paths).clone();
                 let x = r.hostile_number();
-                set_path(&mut v, &p, json!(x));
+                set_dotted(&mut v, &p, json!(x));
             }
             _ => {
                 let p = r.pick(paths).clone();
                 let val = r.hostile_value(0);
-                set_path(&mut v, &p, val);
+                set_dotted(&mut v, &p, val);
             }
         }
     }

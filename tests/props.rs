@@ -12,7 +12,9 @@
 
 use proptest::prelude::*;
 use proptest::test_runner::Config;
-use serde_json::{json, Map, Value};
+mod common;
+use common::set_path;
+use serde_json::{json, Value};
 use sprung::poles::Stability;
 use sprung::{Analysis, Engine, Error, Scenario};
 
@@ -74,41 +76,6 @@ fn numeric_paths() -> Vec<Vec<String>> {
                 .is_some_and(|x| x.is_number())
         })
         .collect()
-}
-
-/// Sets `path` in `root` to `value`, creating objects (or arrays, for numeric segments) on the way.
-fn set_path(root: &mut Value, path: &[String], value: Value) {
-    let Some((last, init)) = path.split_last() else {
-        *root = value;
-        return;
-    };
-    let mut cur = root;
-    for seg in init {
-        if !cur.is_object() && !cur.is_array() {
-            *cur = Value::Object(Map::new());
-        }
-        cur = match cur {
-            Value::Array(a) => match seg.parse::<usize>() {
-                Ok(i) if i < a.len() => &mut a[i],
-                _ => return,
-            },
-            Value::Object(m) => m.entry(seg.clone()).or_insert(Value::Object(Map::new())),
-            _ => return,
-        };
-    }
-    match cur {
-        Value::Object(m) => {
-            m.insert(last.clone(), value);
-        }
-        Value::Array(a) => {
-            if let Ok(i) = last.parse::<usize>() {
-                if i < a.len() {
-                    a[i] = value;
-                }
-            }
-        }
-        _ => *cur = json!({ last.clone(): value }),
-    }
 }
 
 /// Numbers that break naive code.

@@ -36,3 +36,80 @@ pub fn pairs(v: &Value) -> Vec<(f64, f64)> {
         .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
         .collect()
 }
+
+/// Sets the value at key path `path` (object keys and array indices), creating objects on the way;
+/// an index past the end of an array changes nothing. An empty path replaces the root.
+pub fn set_path<S: AsRef<str>>(root: &mut Value, path: &[S], value: Value) {
+    let Some((last, init)) = path.split_last() else {
+        *root = value;
+        return;
+    };
+    let last = last.as_ref();
+    let mut cur = root;
+    for seg in init {
+        let seg = seg.as_ref();
+        if !cur.is_object() && !cur.is_array() {
+            *cur = Value::Object(serde_json::Map::new());
+        }
+        cur = match cur {
+            Value::Array(a) => match seg.parse::<usize>() {
+                Ok(i) if i < a.len() => &mut a[i],
+                _ => return,
+            },
+            Value::Object(m) => m
+                .entry(seg.to_string())
+                .or_insert(Value::Object(serde_json::Map::new())),
+            _ => return,
+        };
+    }
+    match cur {
+        Value::Object(m) => {
+            m.insert(last.to_string(), value);
+        }
+        Value::Array(a) => {
+            if let Ok(i) = last.parse::<usize>() {
+                if i < a.len() {
+                    a[i] = value;
+                }
+            }
+        }
+        other => *other = serde_json::json!({ last: value }),
+    }
+}
+
+/// [`set_path`] with a dotted key path (`lqr.q.0`).
+pub fn set_dotted(root: &mut Value, path: &str, value: Value) {
+    set_path(root, &path.split('.').collect::<Vec<_>>(), value)
+}
+
+/// splitmix64: small, fast and the same everywhere, for reproducible random cases without a framework.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+    pub fn chance(&mut self, p: f64) -> bool {
+        self.unit() < p
+    }
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+    pub fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        10f64.powf(self.uniform(lo.log10(), hi.log10()))
+    }
+    pub fn pick<T: Clone>(&mut self, xs: &[T]) -> T {
+        xs[self.below(xs.len())].clone()
+    }
+}
