@@ -54,19 +54,6 @@ impl Analysis {
     pub fn metric(&self, which: Suspension, o: Output) -> &StepMetrics {
         &self.get(which).metrics[o.index()]
     }
-
-    /// The suspension with the smallest |peak| for output `o` (the paper's "least overshoot").
-    pub fn best_peak(&self, o: Output) -> Suspension {
-        *Suspension::ALL
-            .iter()
-            .min_by(|a, b| {
-                self.metric(**a, o)
-                    .peak
-                    .abs()
-                    .total_cmp(&self.metric(**b, o).peak.abs())
-            })
-            .unwrap_or(&Suspension::Lqr)
-    }
 }
 
 /// Statistics of what the last update recomputed (for benchmarks and the status line).

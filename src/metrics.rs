@@ -126,3 +126,33 @@ pub fn extremes(tr: &Trace) -> Extremes {
         max_force: max_abs(tr.get(Output::Force)),
     }
 }
+
+/// The index of the best (smallest) of `values`; a missing or non-finite value never wins, and the first
+/// of equal values does. The page's tables and `sprung report` both pick their "best" with it.
+pub fn best_index<I: IntoIterator<Item = Option<f64>>>(values: I) -> Option<usize> {
+    let mut best: Option<(usize, f64)> = None;
+    for (i, v) in values.into_iter().enumerate() {
+        if let Some(v) = v.filter(|v| v.is_finite()) {
+            if best.is_none_or(|(_, b)| v < b) {
+                best = Some((i, v));
+            }
+        }
+    }
+    best.map(|(i, _)| i)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::best_index;
+
+    #[test]
+    fn the_best_is_the_smallest_finite_value_and_the_first_of_ties() {
+        assert_eq!(best_index([Some(3.0), None, Some(1.0), Some(1.0)]), Some(2));
+        assert_eq!(
+            best_index([None, Some(f64::NAN), Some(f64::INFINITY)]),
+            None
+        );
+        assert_eq!(best_index([Some(-1.0), Some(f64::NEG_INFINITY)]), Some(0));
+        assert_eq!(best_index(std::iter::empty()), None);
+    }
+}

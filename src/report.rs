@@ -284,15 +284,7 @@ pub struct Report {
 }
 
 fn best_by<F: Fn(Suspension) -> Option<f64>>(f: F) -> Option<Suspension> {
-    let mut best: Option<(Suspension, f64)> = None;
-    for s in Suspension::ALL {
-        if let Some(v) = f(s).filter(|v| v.is_finite()) {
-            if best.is_none_or(|(_, b)| v < b) {
-                best = Some((s, v));
-            }
-        }
-    }
-    best.map(|(s, _)| s)
+    crate::metrics::best_index(Suspension::ALL.map(f)).map(|i| Suspension::ALL[i])
 }
 
 fn ratio(ours: f64, paper: f64) -> Option<f64> {

@@ -10,12 +10,7 @@ use crate::closed_loop::Suspension;
 
 /// Index of the smallest finite value.
 fn best(values: &[f64]) -> Option<usize> {
-    values
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.is_finite())
-        .min_by(|a, b| a.1.total_cmp(b.1))
-        .map(|(i, _)| i)
+    crate::metrics::best_index(values.iter().map(|v| Some(*v)))
 }
 
 pub fn render(root: &Element, a: &Analysis) {

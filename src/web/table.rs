@@ -35,16 +35,6 @@ fn fmt_peak(v: f64) -> String {
     }
 }
 
-/// Index of the best value (smallest, `None` counting as worst).
-fn best_of(values: &[Option<f64>]) -> Option<usize> {
-    values
-        .iter()
-        .enumerate()
-        .filter_map(|(i, v)| v.filter(|x| x.is_finite()).map(|x| (i, x)))
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(i, _)| i)
-}
-
 pub fn render(root: &Element, a: &Analysis) {
     let preset = Preset::matching(&a.scenario);
     let mut h = String::new();
@@ -66,7 +56,7 @@ pub fn render(root: &Element, a: &Analysis) {
             .iter()
             .map(|s| a.metric(*s, o).settling_time)
             .collect();
-        let best = [best_of(&rises), best_of(&peaks), best_of(&settles)];
+        let best = [rises, peaks, settles].map(crate::metrics::best_index);
         for (i, s) in Suspension::ALL.iter().enumerate() {
             let m = a.metric(*s, o);
             let paper = preset.and_then(|p| paper_figures(p, o, *s));
