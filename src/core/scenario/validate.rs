@@ -1,0 +1,255 @@
+//! Reading, editing and validating a [`Scenario`]: every error names its key path.
+
+use super::{RoadKind, Scenario, Vehicle, CONFIG_VERSION, MAX_STEPS};
+use crate::error::{Error, Result};
+
+fn finite(field: &str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NotFinite {
+            field: field.into(),
+            value,
+        })
+    }
+}
+
+fn positive(field: &str, value: f64) -> Result<f64> {
+    finite(field, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::NotPositive {
+            field: field.into(),
+            value,
+        })
+    }
+}
+
+fn non_negative(field: &str, value: f64) -> Result<f64> {
+    finite(field, value)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::Negative {
+            field: field.into(),
+            value,
+        })
+    }
+}
+
+impl Scenario {
+    /// Reads a config from JSON, fills missing keys with the paper's defaults and validates it.
+    pub fn from_json(text: &str) -> Result<Scenario> {
+        let scenario = Self::from_json_unchecked(text)?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Reads a config from JSON without validating the numbers (types, keys and lengths are still checked).
+    pub fn from_json_unchecked(text: &str) -> Result<Scenario> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let scenario: Scenario =
+            serde_path_to_error::deserialize(&mut de).map_err(|e| Error::Parse {
+                field: path_name(&e.path().to_string()),
+                message: e.inner().to_string(),
+            })?;
+        de.end().map_err(|e| Error::Parse {
+            field: "config".into(),
+            message: e.to_string(),
+        })?;
+        Ok(scenario)
+    }
+
+    /// The config as pretty JSON, every key written out (what "Export config" saves).
+    pub fn to_json_pretty(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The plant's sprung mass, `(1 + sprung_mass_error)·vehicle.sprung_mass`.
+    pub fn plant_vehicle(&self) -> Vehicle {
+        Vehicle {
+            sprung_mass: self.vehicle.sprung_mass * (1.0 + self.sprung_mass_error),
+            ..self.vehicle
+        }
+    }
+
+    /// A copy with the number at config key path `path` (for example `lqr.q.0`,
+    /// `lqr.limits.body_accel`, `vehicle.sprung_mass`) set to `value`, validated. The error names
+    /// the key.
+    pub fn with_number(&self, path: &str, value: f64) -> Result<Scenario> {
+        let mut v = serde_json::to_value(self).map_err(|e| Error::Parse {
+            field: path.into(),
+            message: e.to_string(),
+        })?;
+        let pointer = format!("/{}", path.replace('.', "/"));
+        match v.pointer_mut(&pointer) {
+            Some(slot)
+                if slot.is_u64() && value >= 0.0 && value.fract() == 0.0 && value < 9.0e15 =>
+            {
+                *slot = serde_json::Value::from(value as u64);
+            }
+            Some(slot) if slot.is_number() => {
+                *slot = serde_json::Number::from_f64(value)
+                    .map(serde_json::Value::Number)
+                    .ok_or_else(|| Error::NotFinite {
+                        field: path.into(),
+                        value,
+                    })?;
+            }
+            _ => {
+                return Err(Error::Parse {
+                    field: path.into(),
+                    message: "is not a numeric config key".into(),
+                })
+            }
+        }
+        // Read back through the text reader of `from_json_unchecked`, not from the `Value`: one
+        // deserializer for every way in keeps the page's wasm small (a second one is ~90 KB).
+        let s = Scenario::from_json_unchecked(&v.to_string()).map_err(|e| match e {
+            Error::Parse { message, .. } => {
+                let message = match message.rfind(" at line ") {
+                    Some(i) => message[..i].to_string(),
+                    None => message,
+                };
+                Error::Parse {
+                    field: path.into(),
+                    message,
+                }
+            }
+            other => other,
+        })?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Number of time steps, `round(duration / dt)`; the window has one more sample than steps.
+    pub fn steps(&self) -> usize {
+        (self.duration / self.dt).round() as usize
+    }
+
+    /// Checks every number; the error names the offending key.
+    pub fn validate(&self) -> Result<()> {
+        if self.version == 0 || self.version > CONFIG_VERSION {
+            return Err(Error::OutOfRange {
+                field: "version".into(),
+                value: self.version as f64,
+                range: format!("between 1 and {CONFIG_VERSION}"),
+            });
+        }
+        let v = &self.vehicle;
+        positive("vehicle.sprung_mass", v.sprung_mass)?;
+        positive("vehicle.unsprung_mass", v.unsprung_mass)?;
+        non_negative("vehicle.suspension_stiffness", v.suspension_stiffness)?;
+        non_negative("vehicle.suspension_damping", v.suspension_damping)?;
+        positive("vehicle.tyre_stiffness", v.tyre_stiffness)?;
+        non_negative("vehicle.tyre_damping", v.tyre_damping)?;
+        let e = finite("sprung_mass_error", self.sprung_mass_error)?;
+        if e <= -1.0 || e > 10.0 {
+            return Err(Error::OutOfRange {
+                field: "sprung_mass_error".into(),
+                value: e,
+                range: "greater than -1 (−100 %) and at most 10 (+1000 %)".into(),
+            });
+        }
+        if self.lqr.q.len() != 4 {
+            return Err(Error::Parse {
+                field: "lqr.q".into(),
+                message: format!(
+                    "needs exactly 4 weights (one per state), got {}",
+                    self.lqr.q.len()
+                ),
+            });
+        }
+        for (i, &q) in self.lqr.q.iter().enumerate() {
+            finite(&format!("lqr.q.{i}"), q)?;
+            if q < 0.0 {
+                return Err(Error::QNotPsd { index: i, value: q });
+            }
+        }
+        positive("lqr.r", self.lqr.r)?;
+        for (key, value) in self.lqr.limits.entries() {
+            positive(&format!("lqr.limits.{key}"), value)?;
+        }
+        for (name, l) in [("body", &self.pid.body), ("travel", &self.pid.travel)] {
+            finite(&format!("pid.{name}.kp"), l.kp)?;
+            finite(&format!("pid.{name}.ki"), l.ki)?;
+            finite(&format!("pid.{name}.kd"), l.kd)?;
+            non_negative(&format!("pid.{name}.n"), l.n)?;
+        }
+        let r = &self.road;
+        finite("road.height", r.height)?;
+        non_negative("road.start", r.start)?;
+        if r.kind == RoadKind::Bump {
+            positive("road.length", r.length)?;
+            positive("road.speed_kmh", r.speed_kmh)?;
+        } else if r.kind == RoadKind::Iso8608 {
+            finite("road.length", r.length)?;
+            positive("road.speed_kmh", r.speed_kmh)?;
+        } else {
+            finite("road.length", r.length)?;
+            finite("road.speed_kmh", r.speed_kmh)?;
+        }
+        if let Some(n) = &self.noise {
+            non_negative("noise.power", n.power)?;
+            let ts = positive("noise.sample_time", n.sample_time)?;
+            // The generator draws values of variance power / sample_time: it must be a finite number.
+            let variance = n.power / ts;
+            if !variance.is_finite() {
+                return Err(Error::OutOfRange {
+                    field: "noise.power".into(),
+                    value: n.power,
+                    range: format!(
+                        "such that noise.power / noise.sample_time (the variance) is finite, with noise.sample_time = {ts:e} s"
+                    ),
+                });
+            }
+            // One Gaussian is drawn per hold interval, so bound their number as the steps are bounded.
+            if self.duration / ts > MAX_STEPS as f64 {
+                return Err(Error::OutOfRange {
+                    field: "noise.sample_time".into(),
+                    value: ts,
+                    range: format!(
+                        "at least duration / {MAX_STEPS} = {:e} s",
+                        self.duration / MAX_STEPS as f64
+                    ),
+                });
+            }
+        }
+        let duration = positive("duration", self.duration)?;
+        let dt = positive("dt", self.dt)?;
+        if dt > duration {
+            return Err(Error::OutOfRange {
+                field: "dt".into(),
+                value: dt,
+                range: format!("at most the duration ({duration} s)"),
+            });
+        }
+        let steps = duration / dt;
+        if steps > MAX_STEPS as f64 {
+            return Err(Error::TooManySteps {
+                duration,
+                dt,
+                steps: steps.round(),
+                max: MAX_STEPS,
+            });
+        }
+        let band = finite("settling_band", self.settling_band)?;
+        if band <= 0.0 || band >= 1.0 {
+            return Err(Error::OutOfRange {
+                field: "settling_band".into(),
+                value: band,
+                range: "between 0 and 1 (exclusive)".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// serde_path_to_error writes `.` for the root and `lqr.q[3]` for elements; we name keys `lqr.q.3`.
+fn path_name(path: &str) -> String {
+    if path.is_empty() || path == "." {
+        return "config".into();
+    }
+    path.replace('[', ".").replace(']', "")
+}
