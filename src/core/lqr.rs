@@ -13,6 +13,7 @@ use crate::core::plant::Plant;
 use crate::core::scenario::{LqrConfig, Vehicle, Weighting};
 use crate::error::{Error, Result};
 use crate::numeric::eigen::eigenvalues;
+use crate::numeric::memo;
 use crate::numeric::riccati::{care, care_cross};
 
 /// An LQR design.
@@ -60,6 +61,15 @@ fn unweighted_free_mode(vehicle: &Vehicle, q: &[f64]) -> Option<String> {
         );
     }
     None
+}
+
+/// The plant's poles as pairs, remembered for the last plant ([`memo::last`]): a map of designs or a
+/// locus over Q and R solves many designs on one plant.
+fn open_loop_poles(a: &DMatrix<f64>) -> Result<Vec<[f64; 2]>> {
+    thread_local! {
+        static LAST: memo::Slot<Result<Vec<[f64; 2]>>> = const { std::cell::RefCell::new(None) };
+    }
+    memo::last(&LAST, &[a], || Ok(pairs(&eigenvalues(a)?)))
 }
 
 /// Designs the LQR gain for `vehicle` with weights `cfg`.
@@ -116,12 +126,11 @@ pub fn design(vehicle: &Vehicle, cfg: &LqrConfig) -> Result<LqrDesign> {
     };
     let k: [f64; 4] = std::array::from_fn(|i| sol.k[(0, i)]);
     let p: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| sol.p[(i, j)]));
-    let closed = &a - &b * &sol.k;
     Ok(LqrDesign {
         k,
         p,
-        closed_loop_poles: pairs(&eigenvalues(&closed)?),
-        open_loop_poles: pairs(&eigenvalues(&a)?),
+        closed_loop_poles: pairs(&sol.closed_loop_eigenvalues),
+        open_loop_poles: open_loop_poles(&a)?,
         relative_residual: sol.relative_residual,
     })
 }

@@ -132,18 +132,26 @@ pub struct RoadFigures {
 }
 
 /// The Wk filter (A, b, c, d) and the real Schur form of its A, computed once.
+///
+/// With it the Wk term costs no Lyapunov solve per design: the weighted variance cᵀX_ww c, where
+/// A_w X_ww + X_ww A_wᵀ + M = 0 and M = b vᵀ + v bᵀ, equals tr(M Y) = 2 (Y b)·v for the adjoint
+/// (observability) Gramian Y of the filter, A_wᵀ Y + Y A_w + c cᵀ = 0, which is the filter's own.
 struct Wk {
     b: DVector<f64>,
     c: DVector<f64>,
     d: f64,
     schur: RealSchur,
+    /// Y·b, Y the adjoint Gramian above.
+    yb: DVector<f64>,
 }
 
 fn wk() -> Result<&'static Wk> {
     static WK: OnceLock<std::result::Result<Wk, Error>> = OnceLock::new();
     WK.get_or_init(|| {
         let (a, b, c, d) = wk_state_space();
+        let y = lyapunov_schur(&RealSchur::new(&a.transpose())?, &(&c * c.transpose()))?;
         Ok(Wk {
+            yb: &y * &b,
             b,
             c,
             d,
@@ -180,9 +188,9 @@ pub fn figures(
     cost: &CostWeights,
     what: &str,
 ) -> Result<RoadFigures> {
-    check_stable(cl, what)?;
     let road_ok = road.omega_c > 0.0 && road.omega_c.is_finite() && road.intensity.is_finite();
     if !road_ok {
+        check_stable(cl, what)?;
         return Err(Error::NotPositive {
             field: "road.speed_kmh".into(),
             value: road.omega_c,
@@ -201,7 +209,21 @@ pub fn figures(
     gp.rows_mut(0, n).copy_from(&cl.b_rate);
     gp[n] = 1.0;
     let wp = &gp * gp.transpose() * road.intensity;
-    let fp_schur = RealSchur::new(&fp)?;
+    // The poles of the loop are those of Fp but −ωc; its Schur form, needed anyway, shows them. Only a
+    // loop whose rightmost pole is near the axis by that reading is tested by `check_stable` (whose
+    // verdict and message decide), so a stable loop costs no second eigenvalue computation.
+    let fp_schur = match RealSchur::new(&fp) {
+        Ok(schur) => schur,
+        Err(e) => {
+            check_stable(cl, what)?;
+            return Err(e);
+        }
+    };
+    let (rightmost, largest) = fp_schur.spectrum_extent();
+    let clearly_stable = rightmost < -1e-6 * largest.max(1.0);
+    if !clearly_stable {
+        check_stable(cl, what)?;
+    }
     let xpp = lyapunov_schur(&fp_schur, &wp)?;
     // Output rows over p: [C_o, d_o].
     let row = |o: Output| -> DVector<f64> {
@@ -220,9 +242,7 @@ pub fn figures(
     let xpp_ca = &xpp * &ca;
     let xwp = sylvester(&wk.schur, &fp_schur, &(&wk.b * xpp_ca.transpose()))?;
     let v = &xwp * &ca;
-    let m = &wk.b * v.transpose() + &v * wk.b.transpose();
-    let xww = lyapunov_schur(&wk.schur, &m)?;
-    let aw2 = (wk.c.transpose() * &xww * &wk.c)[(0, 0)]
+    let aw2 = 2.0 * wk.yb.dot(&v)
         + 2.0 * wk.d * wk.c.dot(&v)
         + wk.d * wk.d * variances[Output::BodyAccel.index()];
     let state_cost: f64 = (0..4).map(|i| cost.state[i] * xpp[(i, i)]).sum();

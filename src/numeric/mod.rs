@@ -5,6 +5,7 @@ pub mod discretise;
 pub mod eigen;
 pub mod expm;
 pub mod lyapunov;
+pub mod memo;
 pub mod nelder_mead;
 pub mod riccati;
 pub mod rng;

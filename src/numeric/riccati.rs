@@ -39,6 +39,7 @@ use crate::error::{Error, Result};
 use crate::numeric::all_finite;
 use crate::numeric::eigen::{eigenvalues, MAX_ENTRY};
 use crate::numeric::lyapunov::lyapunov;
+use crate::numeric::memo;
 use crate::numeric::sylvester::{lyapunov_schur, RealSchur};
 
 /// Largest backward error η (see the module docs) of an accepted solution.
@@ -59,6 +60,8 @@ pub struct CareSolution {
     pub sign_iterations: usize,
     /// Newton–Kleinman refinement steps used.
     pub newton_steps: usize,
+    /// The eigenvalues of A − BK (all with Re λ < 0), as the acceptance test found them.
+    pub closed_loop_eigenvalues: Vec<Complex<f64>>,
 }
 
 fn norm1(m: &DMatrix<f64>) -> f64 {
@@ -116,6 +119,14 @@ pub fn check_stabilisable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<()> {
     Ok(())
 }
 
+/// [`check_stabilisable`], remembering the verdict for the last (A, B) ([`memo::last`]).
+fn check_stabilisable_cached(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<()> {
+    thread_local! {
+        static LAST: memo::Slot<Result<()>> = const { std::cell::RefCell::new(None) };
+    }
+    memo::last(&LAST, &[a, b], || check_stabilisable(a, b))
+}
+
 /// The smallest singular value of [A − λI, B]. In real arithmetic: X + iY ↦ [[X, −Y], [Y, X]] has the
 /// singular values of X + iY, each twice, so its smallest one is the complex matrix's (no complex SVD).
 fn pbh_smallest(a: &DMatrix<f64>, b: &DMatrix<f64>, lambda: Complex<f64>) -> f64 {
@@ -159,13 +170,18 @@ fn residual(
 }
 
 /// The backward error η of P (see the module docs): ‖R(P)‖₁ over the size of what rounding makes of
-/// the terms of R(P).
-fn backward_error(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, p: &DMatrix<f64>) -> f64 {
-    let (r, _) = residual(a, g, q, p);
+/// the terms of R(P), given the residual `r` = R(P).
+fn backward_error(
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    p: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> f64 {
     let (aa, pa, ga) = (a.abs(), p.abs(), g.abs());
     let size =
         norm1(&(aa.transpose() * &pa)) + norm1(&(&pa * &aa)) + norm1(&(&pa * &ga * &pa)) + norm1(q);
-    norm1(&r) / size.max(f64::MIN_POSITIVE)
+    norm1(r) / size.max(f64::MIN_POSITIVE)
 }
 
 /// The matrix sign function by scaled Newton iteration. Returns the sign and the iteration count.
@@ -173,9 +189,28 @@ fn backward_error(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, p: &DMat
 /// It stops when an iteration changes Z by at most 1e-13 of its size; with `stop_at_floor` also when the
 /// relative change, once below 1e-6, no longer decreases (the rounding floor of an ill-conditioned
 /// Hamiltonian: the Newton–Kleinman refinement that follows needs only a stabilising start).
+///
+/// The iteration runs on stack matrices for the 8×8 Hamiltonian of the quarter car (4 states), and on
+/// heap matrices otherwise: one generic body, so both do the same arithmetic in the same order.
 fn sign_function(h: &DMatrix<f64>, stop_at_floor: bool) -> Result<(DMatrix<f64>, usize)> {
-    let n2 = h.nrows();
-    let mut z = h.clone();
+    if h.nrows() == 8 && h.ncols() == 8 {
+        let z = nalgebra::SMatrix::<f64, 8, 8>::from_iterator(h.iter().cloned());
+        let (w, it) = sign_iteration(z, stop_at_floor)?;
+        return Ok((DMatrix::from_column_slice(8, 8, w.as_slice()), it));
+    }
+    sign_iteration(h.clone(), stop_at_floor)
+}
+
+fn sign_iteration<D: nalgebra::Dim + nalgebra::DimMin<D, Output = D>>(
+    mut z: nalgebra::OMatrix<f64, D, D>,
+    stop_at_floor: bool,
+) -> Result<(nalgebra::OMatrix<f64, D, D>, usize)>
+where
+    nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<D, D>
+        + nalgebra::allocator::Allocator<D>
+        + nalgebra::allocator::Allocator<nalgebra::DimMinimum<D, D>>,
+{
+    let n2 = z.nrows();
     let mut last_change = f64::INFINITY;
     const MAX_IT: usize = 100;
     for it in 1..=MAX_IT {
@@ -192,13 +227,14 @@ fn sign_function(h: &DMatrix<f64>, stop_at_floor: bool) -> Result<(DMatrix<f64>,
             1.0
         };
         let next = (&z / c + &zinv * c) * 0.5;
-        if !all_finite(&next) {
+        if next.iter().any(|v| !v.is_finite()) {
             return Err(Error::NoStabilisingSolution {
                 reason: "the sign iteration diverged".into(),
             });
         }
-        let change = norm1(&(&next - &z));
-        let size = norm1(&next);
+        let diff = &next - &z;
+        let change = column_norm1(diff.column_iter());
+        let size = column_norm1(next.column_iter());
         z = next;
         if change <= 1e-13 * size {
             return Ok((z, it));
@@ -213,6 +249,14 @@ fn sign_function(h: &DMatrix<f64>, stop_at_floor: bool) -> Result<(DMatrix<f64>,
     Err(Error::NoStabilisingSolution {
         reason: "the Hamiltonian has eigenvalues on or near the imaginary axis".into(),
     })
+}
+
+/// The 1-norm (largest column sum of absolute values) of a matrix given by its columns.
+fn column_norm1<'a, C: IntoIterator<Item = T>, T: IntoIterator<Item = &'a f64>>(columns: C) -> f64 {
+    columns
+        .into_iter()
+        .map(|c| c.into_iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
 }
 
 /// The Hamiltonian [[A, −G], [−Q, −Aᵀ]].
@@ -295,12 +339,6 @@ fn unscaled(
         sign_iterations,
         newton_steps,
     })
-}
-
-/// ‖R(P)‖₁ / (‖AᵀP‖₁ + ‖PA‖₁ + ‖PGP‖₁ + ‖Q‖₁).
-fn relative(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, p: &DMatrix<f64>) -> f64 {
-    let (r, scale) = residual(a, g, q, p);
-    norm1(&r) / scale.max(f64::MIN_POSITIVE)
 }
 
 /// Most Newton–Kleinman steps of attempts 2 to 4.
@@ -543,8 +581,9 @@ fn accept(
         sign_iterations,
         newton_steps,
     } = attempt;
-    let rel = relative(a, g, q, &p);
-    let eta = backward_error(a, g, q, &p);
+    let (res, scale) = residual(a, g, q, &p);
+    let rel = norm1(&res) / scale.max(f64::MIN_POSITIVE);
+    let eta = backward_error(a, g, q, &p, &res);
     let measure = if legacy { rel.max(eta) } else { eta };
     // A subnormal entry is rounding noise of a zero solution (the Newton steps of Q = 0 shrink P
     // towards 0 until it underflows), where neither measure means anything: rejected, so that a later
@@ -562,7 +601,8 @@ fn accept(
     }
     let k = r_inv_bt * &p;
     let closed = a - b * &k;
-    if let Some(bad) = eigenvalues(&closed)?.into_iter().find(|l| l.re >= 0.0) {
+    let closed_loop_eigenvalues = eigenvalues(&closed)?;
+    if let Some(bad) = closed_loop_eigenvalues.iter().find(|l| l.re >= 0.0) {
         return Err(Error::NoStabilisingSolution {
             reason: format!(
                 "the computed gain leaves a closed-loop pole at {:.6} {:+.6}j",
@@ -577,6 +617,7 @@ fn accept(
         k,
         sign_iterations,
         newton_steps,
+        closed_loop_eigenvalues,
     })
 }
 
@@ -622,7 +663,7 @@ pub fn care(
         field: "lqr.r".into(),
         value: r[(0, 0)],
     })?;
-    check_stabilisable(a, b)?;
+    check_stabilisable_cached(a, b)?;
     let r_inv_bt = r_chol.solve(&b.transpose());
     let g = b * &r_inv_bt;
 
@@ -696,6 +737,8 @@ pub fn care_cross(
     let q_t = (&q_t + q_t.transpose()) * 0.5;
     let mut sol = care(&a_t, b, &q_t, r)?;
     sol.k = r_chol.solve(&(b.transpose() * &sol.p + n.transpose()));
+    // A − BK = Ã − BK̃ in exact arithmetic; the eigenvalues are those of the gain as returned.
+    sol.closed_loop_eigenvalues = eigenvalues(&(a - b * &sol.k))?;
     // The residual of the original equation, relative to the size of its terms.
     let pb_n = &sol.p * b + n;
     let atp = a.transpose() * &sol.p;

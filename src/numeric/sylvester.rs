@@ -72,6 +72,38 @@ impl RealSchur {
         Ok(RealSchur { u, t, blocks })
     }
 
+    /// The largest real part and the largest modulus of the eigenvalues (from the diagonal blocks;
+    /// NaN for a matrix with no eigenvalue).
+    pub fn spectrum_extent(&self) -> (f64, f64) {
+        let t = &self.t;
+        let mut rightmost = f64::NAN;
+        let mut largest = 0.0f64;
+        for &(i, size) in &self.blocks {
+            let (re, modulus) = if size == 1 {
+                (t[(i, i)], t[(i, i)].abs())
+            } else {
+                // A 2×2 block [[a, b], [c, d]]: λ = m ± √disc, m = (a + d)/2, disc = ((a − d)/2)² + bc;
+                // a complex pair (disc < 0) has Re = m and |λ|² = det.
+                let (a, b, c, d) = (t[(i, i)], t[(i, i + 1)], t[(i + 1, i)], t[(i + 1, i + 1)]);
+                let (m, h) = (0.5 * (a + d), 0.5 * (a - d));
+                let disc = h * h + b * c;
+                if disc >= 0.0 {
+                    let root = disc.sqrt();
+                    (m + root, (m + root).abs().max((m - root).abs()))
+                } else {
+                    (m, (a * d - b * c).abs().sqrt())
+                }
+            };
+            rightmost = if rightmost.is_nan() {
+                re
+            } else {
+                rightmost.max(re)
+            };
+            largest = largest.max(modulus);
+        }
+        (rightmost, largest)
+    }
+
     /// The order of the matrix.
     pub fn order(&self) -> usize {
         self.t.nrows()
@@ -119,18 +151,27 @@ fn solve_small(m: &mut [f64; 16], r: &mut [f64; 4], k: usize) -> Option<()> {
 }
 
 /// Solves Ta Y + Y Tbᵀ = D in place (D becomes Y), Ta and Tb quasi-upper-triangular.
+///
+/// The loops run on the column-major slices of the matrices (index i + j·rows), in the order of the
+/// method, so the result is the same to the bit as with indexed access, at a fraction of the cost.
 fn solve_triangular(a: &RealSchur, b: &RealSchur, d: &mut DMatrix<f64>) -> Result<()> {
-    let (ta, tb) = (&a.t, &b.t);
-    let n = ta.nrows();
+    let n = a.t.nrows();
+    let m = b.order();
+    let (ta, tb) = (a.t.as_slice(), b.t.as_slice());
+    let ds = d.as_mut_slice();
     for &(j0, q) in b.blocks.iter().rev() {
         // Move the columns already found to the right-hand side: D_J −= Σ_{k ≥ j0+q} Y_k Tb_{J,k}.
-        for k in (j0 + q)..b.order() {
-            for jj in 0..q {
-                let f = tb[(j0 + jj, k)];
-                if f != 0.0 {
-                    for i in 0..n {
-                        let y = d[(i, k)];
-                        d[(i, j0 + jj)] -= y * f;
+        {
+            let (left, right) = ds.split_at_mut((j0 + q) * n);
+            for k in (j0 + q)..m {
+                let yk = &right[(k - j0 - q) * n..(k - j0 - q + 1) * n];
+                for jj in 0..q {
+                    let f = tb[(j0 + jj) + k * m];
+                    if f != 0.0 {
+                        let dj = &mut left[(j0 + jj) * n..(j0 + jj + 1) * n];
+                        for (dji, &y) in dj.iter_mut().zip(yk) {
+                            *dji -= y * f;
+                        }
                     }
                 }
             }
@@ -140,9 +181,10 @@ fn solve_triangular(a: &RealSchur, b: &RealSchur, d: &mut DMatrix<f64>) -> Resul
             let mut r = [0.0; 4];
             for ii in 0..p {
                 for jj in 0..q {
-                    let mut acc = d[(i0 + ii, j0 + jj)];
-                    for l in (i0 + p)..n {
-                        acc -= ta[(i0 + ii, l)] * d[(l, j0 + jj)];
+                    let col = &ds[(j0 + jj) * n..(j0 + jj + 1) * n];
+                    let mut acc = col[i0 + ii];
+                    for (l, &y) in col.iter().enumerate().skip(i0 + p) {
+                        acc -= ta[(i0 + ii) + l * n] * y;
                     }
                     // vec index: column-major over the p×q block.
                     r[jj * p + ii] = acc;
@@ -150,19 +192,19 @@ fn solve_triangular(a: &RealSchur, b: &RealSchur, d: &mut DMatrix<f64>) -> Resul
             }
             // (I_q ⊗ Ta_II + Tb_JJ ⊗ I_p) vec(Y) = vec(R), since (Y Tb_JJᵀ)_{i,j} = Σ_l Y_{i,l} Tb_{j,l}.
             let k = p * q;
-            let mut m = [0.0; 16];
+            let mut mm = [0.0; 16];
             for jj in 0..q {
                 for ii in 0..p {
                     let row = jj * p + ii;
                     for ll in 0..p {
-                        m[row * k + jj * p + ll] += ta[(i0 + ii, i0 + ll)];
+                        mm[row * k + jj * p + ll] += ta[(i0 + ii) + (i0 + ll) * n];
                     }
                     for ll in 0..q {
-                        m[row * k + ll * p + ii] += tb[(j0 + jj, j0 + ll)];
+                        mm[row * k + ll * p + ii] += tb[(j0 + jj) + (j0 + ll) * m];
                     }
                 }
             }
-            solve_small(&mut m, &mut r, k).ok_or_else(|| Error::Numerical {
+            solve_small(&mut mm, &mut r, k).ok_or_else(|| Error::Numerical {
                 what: "Sylvester equation".into(),
                 reason:
                     "an eigenvalue of one matrix is the negative of an eigenvalue of the other \
@@ -171,7 +213,7 @@ fn solve_triangular(a: &RealSchur, b: &RealSchur, d: &mut DMatrix<f64>) -> Resul
             })?;
             for ii in 0..p {
                 for jj in 0..q {
-                    d[(i0 + ii, j0 + jj)] = r[jj * p + ii];
+                    ds[(i0 + ii) + (j0 + jj) * n] = r[jj * p + ii];
                 }
             }
         }
@@ -276,6 +318,25 @@ mod tests {
             let r = residual_sylvester(&a, &b, &c);
             assert!(r < 1e-14, "{n}×{m}: relative residual {r:e}");
         }
+    }
+
+    #[test]
+    fn the_spectrum_extent_reads_real_and_complex_blocks() {
+        // Poles −1 ± 5j and −0.5, and a 2×2 block with the real eigenvalues 0.25 and −4.
+        let m = DMatrix::from_row_slice(3, 3, &[-1.0, 5.0, 0.3, -5.0, -1.0, 0.2, 0.0, 0.0, -0.5]);
+        let (re, modulus) = RealSchur::new(&m).unwrap().spectrum_extent();
+        assert!((re + 0.5).abs() <= 1e-14, "{re}");
+        assert!(
+            (modulus - 26f64.sqrt()).abs() <= 1e-14 * 26f64.sqrt(),
+            "{modulus}"
+        );
+        let mut s =
+            RealSchur::new(&DMatrix::from_row_slice(2, 2, &[-1.0, 0.0, 0.0, -2.0])).unwrap();
+        s.t = DMatrix::from_row_slice(2, 2, &[-1.0, 1.0, 3.75, -2.75]);
+        s.blocks = vec![(0, 2)];
+        let (re, modulus) = s.spectrum_extent();
+        assert!((re - 0.25).abs() <= 1e-15, "{re}");
+        assert!((modulus - 4.0).abs() <= 1e-15, "{modulus}");
     }
 
     #[test]
