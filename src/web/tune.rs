@@ -33,6 +33,23 @@ fn show(root: &Element, progress: Option<f64>) {
     }
 }
 
+/// Records the work of one tuning frame in `#tune-progress`: `data-tick-ms` (this frame) and
+/// `data-tick-max-ms` (the longest of this run; `reset` starts a run). The page check reads them: a
+/// frame's own work, apart from what else the machine does.
+fn record_tick(root: &Element, ms: f64, reset: bool) {
+    if let Some(p) = query(root, &ElementId::TuneProgress.selector()) {
+        let before = if reset {
+            0.0
+        } else {
+            p.get_attribute("data-tick-max-ms")
+                .and_then(|v| v.parse::<f64>().ok())
+                .unwrap_or(0.0)
+        };
+        let _ = p.set_attribute("data-tick-ms", &format!("{ms:.2}"));
+        let _ = p.set_attribute("data-tick-max-ms", &format!("{:.2}", before.max(ms)));
+    }
+}
+
 /// A click on Tune PID or Cancel. Returns whether it was one (then a frame is wanted).
 pub(super) fn on_click(st: &Rc<RefCell<State>>, target: &Element) -> bool {
     let id = target.id();
@@ -44,6 +61,7 @@ pub(super) fn on_click(st: &Rc<RefCell<State>>, target: &Element) -> bool {
                 Ok(t) => {
                     s.tuner = Some((s.scenario.clone(), t));
                     show(&root, Some(0.0));
+                    record_tick(&root, 0.0, true);
                 }
                 Err(e) => status::show_errors(&root, &[FieldError::from(e)]),
             }
@@ -73,6 +91,7 @@ pub(super) fn tick(st: &Rc<RefCell<State>>) {
     }
     if !done {
         show(&root, Some(tuner.progress()));
+        record_tick(&root, dom::now_ms() - start, false);
         return;
     }
     let Some((mut scenario, mut tuner)) = s.tuner.take() else {
@@ -85,6 +104,7 @@ pub(super) fn tick(st: &Rc<RefCell<State>>) {
             s.tuned = Some((scenario.clone(), j));
             drop(s);
             load_scenario(st, scenario, true);
+            record_tick(&root, dom::now_ms() - start, false);
         }
         None => status::show_errors(
             &root,

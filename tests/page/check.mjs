@@ -431,6 +431,49 @@ if (measure) {
     if (report.tradeoff.worst_wall_ms > 1000) fail(`trade-off map: ${report.tradeoff.worst_wall_ms} ms to complete > 1 s`);
     await page.click('.view-tabs [data-view=time]');
   }
+  // Tune PID on the paper's case: the time until the tuned gains are loaded, and the longest frame
+  // meanwhile (the tuner runs a few evaluations per frame, time-boxed).
+  {
+    const runs = [];
+    for (let i = 0; i < 3; i++) {
+      await page.goto(base + '#v=1', { waitUntil: 'load' });
+      await page.reload({ waitUntil: 'load' });
+      await page.waitForFunction(() => document.querySelector('#status')?.dataset.warm === '1', null, { timeout: 20000 });
+      runs.push(await page.evaluate(async () => {
+        const p = document.querySelector('#tune-progress');
+        const st = document.querySelector('#status');
+        const kp = () => document.querySelector('input[name="pid.body.kp"][data-role=number]')?.value;
+        const before = kp();
+        const t0 = performance.now();
+        document.querySelector('#tune-pid').click();
+        let last = t0, worst = 0, frames = 0, started = false;
+        while (frames < 2000) {
+          await new Promise((r) => requestAnimationFrame(r));
+          const now = performance.now();
+          worst = Math.max(worst, now - last);
+          last = now;
+          frames++;
+          const progress = p.dataset.progress ?? '';
+          if (progress !== '') started = true;
+          if (started && progress === '' && kp() !== before) break;
+        }
+        // The frame that loads the tuned gains is followed by their update and draw.
+        const updates = Number(st.dataset.updates);
+        for (let k = 0; k < 20 && Number(st.dataset.updates) === updates; k++) {
+          await new Promise((r) => requestAnimationFrame(r));
+          const now = performance.now();
+          worst = Math.max(worst, now - last);
+          last = now;
+        }
+        return { wall_ms: performance.now() - t0, frames, worst_frame_ms: worst, worst_tick_ms: Number(p.dataset.tickMaxMs), update_compute_ms: Number(st.dataset.computeMs), update_draw_ms: Number(st.dataset.drawMs), kp_before: before, kp_after: kp(), finished: started && kp() !== before };
+      }));
+    }
+    report.tune_pid = { runs, median_wall_ms: quantile(runs.map((r) => r.wall_ms), 0.5), worst_wall_ms: Math.max(...runs.map((r) => r.wall_ms)), worst_frame_ms: Math.max(...runs.map((r) => r.worst_frame_ms)), worst_tick_ms: Math.max(...runs.map((r) => r.worst_tick_ms)), worst_after_ms: Math.max(...runs.map((r) => r.update_compute_ms + r.update_draw_ms)) };
+    console.log(`Tune PID (paper's case): median ${report.tune_pid.median_wall_ms.toFixed(0)} ms to the tuned gains (worst ${report.tune_pid.worst_wall_ms.toFixed(0)} ms) over ${runs[0].frames} frames; the tuner's longest frame of work ${report.tune_pid.worst_tick_ms.toFixed(1)} ms (the page's longest frame interval ${report.tune_pid.worst_frame_ms.toFixed(1)} ms), the tuned gains' update ${report.tune_pid.worst_after_ms.toFixed(1)} ms; Kp ${runs[0].kp_before} -> ${runs[0].kp_after}`);
+    if (!runs.every((r) => r.finished)) fail(`Tune PID: did not finish (${JSON.stringify(runs)})`);
+    if (report.tune_pid.worst_wall_ms > 3000) fail(`Tune PID: ${report.tune_pid.worst_wall_ms} ms > 3 s budget`);
+    if (report.tune_pid.worst_tick_ms > 16) fail(`Tune PID: a frame of ${report.tune_pid.worst_tick_ms} ms of tuning > 16 ms budget`);
+  }
   // A long run (60 s at 0.1 ms: 600 001 samples per signal) must not freeze the page: it is computed a
   // stage per frame and drawn a chart per frame, and shows its progress.
   await page.goto(base + '#v=1&duration=60&dt=0.0001', { waitUntil: 'load' });
