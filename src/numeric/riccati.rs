@@ -190,9 +190,11 @@ fn backward_error(
 /// relative change, once below 1e-6, no longer decreases (the rounding floor of an ill-conditioned
 /// Hamiltonian: the Newton–Kleinman refinement that follows needs only a stabilising start).
 ///
-/// The iteration runs on stack matrices for the 8×8 Hamiltonian of the quarter car (4 states), and on
-/// heap matrices otherwise: one generic body, so both do the same arithmetic in the same order.
+/// Natively the iteration runs on stack matrices for the 8×8 Hamiltonian of the quarter car (4
+/// states), and on heap matrices otherwise (and always in the wasm, where the second copy would cost
+/// size): one generic body, so both do the same arithmetic in the same order, to the same bits.
 fn sign_function(h: &DMatrix<f64>, stop_at_floor: bool) -> Result<(DMatrix<f64>, usize)> {
+    #[cfg(not(target_arch = "wasm32"))]
     if h.nrows() == 8 && h.ncols() == 8 {
         let z = nalgebra::SMatrix::<f64, 8, 8>::from_iterator(h.iter().cloned());
         let (w, it) = sign_iteration(z, stop_at_floor)?;
