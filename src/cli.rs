@@ -17,11 +17,12 @@ use serde::Serialize;
 
 use crate::core::analysis::Analysis;
 use crate::core::lqr;
-use crate::core::scenario::{Scenario, Weighting};
+use crate::core::scenario::{Preset, Scenario, Weighting};
 use crate::core::{locus, tradeoff, tune};
 use crate::error::{Error, FieldError};
 use crate::present::controls;
 use crate::present::export::{self, chart_svg, metrics_report, poles_report, write_simulate_csv};
+use crate::present::hardware_export;
 use crate::present::report::Report;
 
 /// The usage text of `sprung --help`.
@@ -33,7 +34,10 @@ USAGE:
 
 COMMANDS:
     lqr        the LQR design as JSON: k (4 gains over x1..x4), p, closed_loop_poles and
-               open_loop_poles as [re, im], relative_residual
+               open_loop_poles as [re, im], relative_residual; in the hardware mode also
+               discrete (the DARE's k, p and z-plane poles, lqr.design = discrete),
+               kalman_gain (4 x 2, columns body_accel then travel), estimator_poles and
+               regulator_poles (lqr.measurement = sensors)
     simulate   time responses as CSV: t,road, then <s>_travel,<s>_body_accel,<s>_body_disp,
                <s>_tyre_defl,<s>_force for s = passive, pid, lqr (SI units: m, m/s², N)
     metrics    the page's figures table as JSON, full precision: {\"<s>\": {\"<o>\": {\"rise_time\",
@@ -71,6 +75,8 @@ COMMANDS:
 OPTIONS:
     --config FILE    a JSON scenario (every key optional: a missing key takes the paper's value;
                      unknown keys are errors). Without it, the paper's nominal case.
+    --preset KEY     a preset applied on the config (or the defaults): nominal,
+                     sprung_mass_plus_20, white_noise, pid_tuned, realistic_hardware
     --format FMT     report only: text (default) or json
     --chart NAME     svg only: travel, body_accel, body_disp or poles
     --x KEY, --y KEY tradeoff only: the grid's weights (config key paths, e.g. lqr.q.0,
@@ -126,6 +132,8 @@ struct Args {
     config: Option<String>,
     format: Option<Format>,
     chart: Option<String>,
+    /// `--preset KEY`: the preset applied on the config (or the defaults).
+    preset: Option<String>,
     /// Options of `tradeoff` and `locus` (--x, --y, --n, --param, --from, --to), in order given.
     options: Vec<(String, String)>,
     help: bool,
@@ -176,6 +184,7 @@ fn parse_args(args: Vec<String>) -> std::result::Result<Args, Failure> {
         config: None,
         format: None,
         chart: None,
+        preset: None,
         options: Vec::new(),
         help: false,
     };
@@ -189,6 +198,13 @@ fn parse_args(args: Vec<String>) -> std::result::Result<Args, Failure> {
             "-h" | "--help" => parsed.help = true,
             "--chart" => match inline.or_else(|| it.next()) {
                 Some(v) => parsed.chart = Some(v),
+                None => return Err(Failure::Input(format!("{flag} needs a value"))),
+            },
+            "--preset" => match inline.or_else(|| it.next()) {
+                Some(_) if parsed.preset.is_some() => {
+                    return Err(Failure::Input("--preset given more than once".into()))
+                }
+                Some(v) => parsed.preset = Some(v),
                 None => return Err(Failure::Input(format!("{flag} needs a value"))),
             },
             "--x" | "--y" | "--n" | "--param" | "--from" | "--to" => {
@@ -326,11 +342,26 @@ fn dispatch(a: &Args, out: &mut dyn Write) -> std::result::Result<(), Failure> {
             )));
         }
     }
-    let scenario = load_scenario(a.config.as_deref())?;
+    let mut scenario = load_scenario(a.config.as_deref())?;
+    if let Some(key) = &a.preset {
+        let preset = Preset::from_key(key).ok_or_else(|| {
+            let keys: Vec<&str> = Preset::ALL.iter().map(|p| p.key()).collect();
+            Failure::Input(format!(
+                "--preset must be one of {}, got '{key}'",
+                keys.join(", ")
+            ))
+        })?;
+        scenario = preset.apply_to(&scenario);
+        scenario.validate()?;
+    }
     match command {
         "lqr" => {
             let design = lqr::design(&scenario.vehicle, &scenario.lqr)?;
-            write_json(out, &design)?;
+            if scenario.hardware_loops() {
+                write_json(out, &hardware_export::lqr_report(&scenario, design)?)?;
+            } else {
+                write_json(out, &design)?;
+            }
         }
         "simulate" => {
             let analysis = Analysis::run(&scenario)?;

@@ -6,12 +6,16 @@ use serde::Serialize;
 
 use crate::core::closed_loop::{self, ClosedLoop};
 use crate::core::comfort::{self, Comfort, WkFilter};
+use crate::core::hardware::{self, Gains};
 use crate::core::lqr::{self, LqrDesign};
 use crate::core::metrics::{extremes, step_metrics, Extremes, StepMetrics};
 use crate::core::poles::{self, PoleZero};
 use crate::core::random_road::{self, CostWeights, RoadFigures, RoadModel};
 use crate::core::road;
-use crate::core::scenario::{LqrConfig, Noise, PidConfig, Road, Scenario, Vehicle};
+use crate::core::sampled::{self, HardwareFigures, Sampled};
+use crate::core::scenario::{
+    Actuator, Controller, LqrConfig, Noise, PidConfig, Road, Scenario, Sensors, Vehicle,
+};
 use crate::core::simulate::{Discrete, Trace};
 use crate::core::{Output, Suspension};
 use crate::error::{Error, Result};
@@ -30,6 +34,9 @@ pub struct Analysis {
     /// j_bound: the least random-road cost any controller of this plant can reach
     /// ([`crate::core::bound`]), in the cost of the scenario's weighting.
     pub bound: std::result::Result<f64, Error>,
+    /// The gains of the hardware mode (the DARE's, the Kalman filter), when its loops are on
+    /// ([`Scenario::hardware_loops`]).
+    pub hardware: Option<Gains>,
 }
 
 /// The result for one suspension.
@@ -47,6 +54,8 @@ pub struct SuspensionResult {
     /// Stationary figures on the random road of the scenario's class and speed; an error for a loop
     /// that is not stable.
     pub random_road: std::result::Result<RoadFigures, Error>,
+    /// Time at the force limit, beyond the stroke and off the road, when [`Scenario::hardware_on`].
+    pub hardware: Option<HardwareFigures>,
 }
 
 impl Analysis {
@@ -86,6 +95,17 @@ struct LoopKey {
     dt: f64,
     pid: Option<PidConfig>,
     k: Option<[f64; 4]>,
+    /// The hardware keys the loop depends on (only with [`Scenario::hardware_loops`]).
+    hardware: Option<HardwareKey>,
+}
+
+/// What a hardware loop depends on besides the plant, dt, the PID and K.
+#[derive(Debug, Clone, PartialEq)]
+struct HardwareKey {
+    controller: Controller,
+    actuator: Actuator,
+    sensors: Sensors,
+    gains: Gains,
 }
 
 #[derive(Debug, Clone)]
@@ -93,6 +113,8 @@ struct LoopSlot {
     key: LoopKey,
     closed_loop: ClosedLoop,
     discrete: Discrete,
+    /// The sampled simulation of a sampled or clipped loop (hardware mode).
+    sampled: Option<Sampled>,
     pole_zero: PoleZero,
     /// The random-road figures and what they were computed for.
     random_road: (
@@ -100,6 +122,8 @@ struct LoopSlot {
         CostWeights,
         std::result::Result<RoadFigures, Error>,
     ),
+    /// The sensor noise of an LQG (see [`hardware::HardwareLoop::sensor_noise`]).
+    sensor_noise: Option<(nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>)>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -116,6 +140,10 @@ type BoundSlot = (
     std::result::Result<f64, Error>,
 );
 
+/// What the hardware gains depend on: the design vehicle, the weights, the sample time, the road's
+/// class and speed (the Kalman filter's process noise) and the sensors.
+type GainsKey = (Vehicle, LqrConfig, f64, Road, Sensors);
+
 /// The cached pipeline. `update` returns the new analysis, or an error and keeps the last good one.
 #[derive(Debug, Clone, Default)]
 pub struct Engine {
@@ -124,6 +152,8 @@ pub struct Engine {
     bound: Option<BoundSlot>,
     road: Option<(RoadKey, Vec<f64>, Vec<f64>)>,
     loops: [Option<LoopSlot>; 3],
+    /// The hardware gains and what they were designed for.
+    gains: Option<(GainsKey, Gains)>,
     last: Option<Analysis>,
     /// What the last successful update recomputed.
     pub recomputed: Recomputed,
@@ -178,16 +208,43 @@ impl Engine {
             }
         };
 
+        let gains = if s.hardware_loops() {
+            let key = (
+                s.vehicle,
+                s.lqr.clone(),
+                s.controller.sample_time,
+                s.road,
+                s.sensors,
+            );
+            let g = match &self.gains {
+                Some((k, g)) if *k == key => g.clone(),
+                _ => hardware::gains(s, &lqr)?,
+            };
+            self.gains = Some((key, g.clone()));
+            Some(g)
+        } else {
+            None
+        };
         let plant = s.plant_vehicle();
         let road_model = RoadModel::of(&s.road);
         let cost = CostWeights::of(&s.lqr);
-        let figures = |cl: &ClosedLoop, which: Suspension| {
-            (
-                road_model,
-                cost,
-                random_road::figures(cl, &plant, &road_model, &cost, which.key()),
-            )
-        };
+        let figures =
+            |cl: &ClosedLoop,
+             which: Suspension,
+             noise: Option<&(nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>)>| {
+                (
+                    road_model,
+                    cost,
+                    random_road::figures_with_noise(
+                        cl,
+                        &plant,
+                        &road_model,
+                        &cost,
+                        which.key(),
+                        noise,
+                    ),
+                )
+            };
         let mut slots: Vec<LoopSlot> = Vec::with_capacity(3);
         for which in Suspension::ALL {
             let key = LoopKey {
@@ -195,27 +252,45 @@ impl Engine {
                 dt: s.dt,
                 pid: (which == Suspension::Pid).then_some(s.pid),
                 k: (which == Suspension::Lqr).then_some(lqr.k),
+                hardware: gains
+                    .as_ref()
+                    .filter(|_| which != Suspension::Passive)
+                    .map(|g| HardwareKey {
+                        controller: s.controller,
+                        actuator: s.actuator,
+                        sensors: s.sensors,
+                        gains: g.clone(),
+                    }),
             };
             match &self.loops[which.index()] {
                 Some(slot) if slot.key == key => {
                     let mut slot = slot.clone();
                     if slot.random_road.0 != road_model || slot.random_road.1 != cost {
-                        slot.random_road = figures(&slot.closed_loop, which);
+                        slot.random_road =
+                            figures(&slot.closed_loop, which, slot.sensor_noise.as_ref());
                     }
                     slots.push(slot);
                 }
                 _ => {
-                    let cl = closed_loop::build(s, which, &lqr.k);
+                    let (cl, sampled, sensor_noise) = match (&gains, which) {
+                        (Some(g), Suspension::Pid | Suspension::Lqr) => {
+                            let h = hardware::build(s, which, g)?;
+                            (h.closed_loop, h.sampled, h.sensor_noise)
+                        }
+                        _ => (closed_loop::build(s, which, &lqr.k), None, None),
+                    };
                     let discrete = Discrete::new(&cl, s.dt)?;
                     let pole_zero = poles::analyse(&cl)?;
                     rec.discretised[which.index()] = true;
-                    let random_road = figures(&cl, which);
+                    let random_road = figures(&cl, which, sensor_noise.as_ref());
                     slots.push(LoopSlot {
                         key,
                         closed_loop: cl,
                         discrete,
+                        sampled,
                         pole_zero,
                         random_road,
+                        sensor_noise,
                     });
                 }
             }
@@ -228,6 +303,8 @@ impl Engine {
         };
         self.bound = Some((bound_key, bound.clone()));
         Ok(Job {
+            hardware: gains,
+            hardware_figures: vec![None, None, None],
             bound,
             scenario: s.clone(),
             lqr_key,
@@ -257,11 +334,35 @@ impl Engine {
         if stage < 3 {
             let which = Suspension::ALL[stage];
             let reuse = !job.rec.road && !job.rec.discretised[stage];
-            let trace = match (&self.last, reuse) {
-                (Some(last), true) => last.get(which).trace.clone(),
+            let on = s.hardware_on();
+            let (trace, figures) = match (&self.last, reuse) {
+                (Some(last), true) => (last.get(which).trace.clone(), last.get(which).hardware),
                 _ => {
                     job.rec.simulated[stage] = true;
-                    job.slots[stage].discrete.run(&job.zr)
+                    let slot = &job.slots[stage];
+                    match &slot.sampled {
+                        Some(sm) => {
+                            let (trace, figures) = sm.run(&job.zr);
+                            (trace, Some(figures))
+                        }
+                        None => (slot.discrete.run(&job.zr), None),
+                    }
+                }
+            };
+            job.hardware_figures[stage] = match (on, figures) {
+                (false, _) => None,
+                (true, Some(f)) => Some(f),
+                (true, None) => {
+                    let limits = sampled::Limits::of(s);
+                    let x4 = (limits.tyre_damping != 0.0)
+                        .then(|| sampled::wheel_velocity(&job.slots[stage].discrete, &job.zr));
+                    Some(sampled::trace_figures(
+                        &trace,
+                        &job.zr,
+                        s.dt,
+                        &limits,
+                        x4.as_deref(),
+                    ))
                 }
             };
             job.traces[stage] = Some(trace);
@@ -314,6 +415,7 @@ impl Engine {
                 pole_zero: slot.pole_zero.clone(),
                 comfort,
                 random_road: slot.random_road.2.clone(),
+                hardware: job.hardware_figures[i],
             });
         }
         job.stage += 1;
@@ -334,6 +436,7 @@ impl Engine {
             results,
             rec,
             bound,
+            hardware,
             ..
         } = job;
         self.lqr = Some((lqr_key, lqr.clone()));
@@ -349,6 +452,7 @@ impl Engine {
             road: zr,
             suspensions: results,
             bound,
+            hardware,
         })
     }
 }
@@ -356,6 +460,8 @@ impl Engine {
 /// An update in progress (see [`Engine::begin`]).
 #[derive(Debug, Clone)]
 pub struct Job {
+    hardware: Option<Gains>,
+    hardware_figures: Vec<Option<HardwareFigures>>,
     bound: std::result::Result<f64, Error>,
     scenario: Scenario,
     lqr_key: (Vehicle, LqrConfig),

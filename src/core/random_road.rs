@@ -180,6 +180,20 @@ pub fn figures(
     cost: &CostWeights,
     what: &str,
 ) -> Result<RoadFigures> {
+    figures_with_noise(cl, plant, road, cost, what, None)
+}
+
+/// [`figures`] with a second white noise driving the loop: `noise = (Gv, V)` adds Gv V Gvᵀ to the
+/// intensity of the loop's states (the sensor noise of an LQG through its Kalman gain, with Gv over the
+/// closed loop's states and V its two-sided intensity).
+pub fn figures_with_noise(
+    cl: &ClosedLoop,
+    plant: &Vehicle,
+    road: &RoadModel,
+    cost: &CostWeights,
+    what: &str,
+    noise: Option<&(DMatrix<f64>, DMatrix<f64>)>,
+) -> Result<RoadFigures> {
     check_stable(cl, what)?;
     let road_ok = road.omega_c > 0.0 && road.omega_c.is_finite() && road.intensity.is_finite();
     if !road_ok {
@@ -200,7 +214,12 @@ pub fn figures(
     let mut gp = DVector::<f64>::zeros(np);
     gp.rows_mut(0, n).copy_from(&cl.b_rate);
     gp[n] = 1.0;
-    let wp = &gp * gp.transpose() * road.intensity;
+    let mut wp = &gp * gp.transpose() * road.intensity;
+    if let Some((gv, v)) = noise {
+        let extra = gv * v * gv.transpose();
+        let mut block = wp.view_mut((0, 0), (n, n));
+        block += &extra;
+    }
     let fp_schur = RealSchur::new(&fp)?;
     let xpp = lyapunov_schur(&fp_schur, &wp)?;
     // Output rows over p: [C_o, d_o].

@@ -1,6 +1,7 @@
 //! Linear algebra with no model in it: nothing here knows a car, a scenario or a page. One method a
 //! module, as nalgebra's `linalg/` has one decomposition a module.
 
+pub mod dare;
 pub mod discretise;
 pub mod eigen;
 pub mod expm;

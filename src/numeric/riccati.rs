@@ -61,7 +61,7 @@ pub struct CareSolution {
     pub newton_steps: usize,
 }
 
-fn norm1(m: &DMatrix<f64>) -> f64 {
+pub(crate) fn norm1(m: &DMatrix<f64>) -> f64 {
     m.column_iter()
         .map(|c| c.iter().map(|v| v.abs()).sum::<f64>())
         .fold(0.0, f64::max)
@@ -118,7 +118,7 @@ pub fn check_stabilisable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<()> {
 
 /// The smallest singular value of [A − λI, B]. In real arithmetic: X + iY ↦ [[X, −Y], [Y, X]] has the
 /// singular values of X + iY, each twice, so its smallest one is the complex matrix's (no complex SVD).
-fn pbh_smallest(a: &DMatrix<f64>, b: &DMatrix<f64>, lambda: Complex<f64>) -> f64 {
+pub(crate) fn pbh_smallest(a: &DMatrix<f64>, b: &DMatrix<f64>, lambda: Complex<f64>) -> f64 {
     let n = a.nrows();
     let m_cols = n + b.ncols();
     let mut m = DMatrix::<f64>::zeros(2 * n, 2 * m_cols);

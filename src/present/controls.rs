@@ -37,7 +37,7 @@ pub struct Spec {
     pub kind: Kind,
 }
 
-const fn lin(
+pub(crate) const fn lin(
     path: &'static str,
     label: &'static str,
     unit: &'static str,
@@ -53,7 +53,7 @@ const fn lin(
     }
 }
 
-const fn log(
+pub(crate) const fn log(
     path: &'static str,
     label: &'static str,
     unit: &'static str,
@@ -69,7 +69,7 @@ const fn log(
     }
 }
 
-const fn check(path: &'static str, label: &'static str) -> Spec {
+pub(crate) const fn check(path: &'static str, label: &'static str) -> Spec {
     Spec {
         path,
         label,
@@ -249,6 +249,7 @@ pub static GROUPS: &[(&str, &[Spec])] = &[
             },
         ],
     ),
+    ("Hardware", crate::present::hardware_controls::SPECS),
     (
         "Simulation",
         &[
@@ -265,6 +266,10 @@ pub static GROUPS: &[(&str, &[Spec])] = &[
         ],
     ),
 ];
+
+/// The number keys whose config value may be `null`, shown on the page (and written in links) as 0:
+/// `actuator.max_force` (null: unlimited; 0 itself is no valid limit).
+pub const NULL_AT_ZERO: &[&str] = &["actuator.max_force"];
 
 /// All specs, flattened.
 pub fn all_specs() -> impl Iterator<Item = &'static Spec> {
@@ -441,6 +446,7 @@ pub fn get(s: &Scenario, path: &str) -> Option<Raw> {
         v.pointer(&pointer(path))?.clone()
     };
     match v {
+        Value::Null if NULL_AT_ZERO.contains(&path) => Some(Raw::Number(0.0)),
         Value::Number(n) => n.as_f64().map(Raw::Number),
         Value::Bool(b) => Some(Raw::Bool(b)),
         Value::String(t) => Some(Raw::Text(t)),
@@ -472,7 +478,9 @@ pub fn apply(base: &Scenario, values: &[(String, Raw)]) -> Result<Scenario, Fiel
                     });
                 }
                 let integer = matches!(spec(path).map(|s| s.kind), Some(Kind::Integer));
-                if integer {
+                if *x == 0.0 && NULL_AT_ZERO.contains(&path.as_str()) {
+                    Value::Null
+                } else if integer {
                     if *x < 0.0 || x.fract() != 0.0 || *x > 9.0e15 {
                         return Err(FieldError {
                             field: path.clone(),

@@ -111,6 +111,10 @@ pub struct MetricsSuspension {
     pub body_accel: MetricsEntry,
     pub body_disp: MetricsEntry,
     pub comfort: crate::core::comfort::Comfort,
+    /// Seconds at the force limit, beyond the stroke and off the road; only in the hardware mode
+    /// ([`crate::core::scenario::Scenario::hardware_on`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hardware: Option<crate::core::sampled::HardwareFigures>,
 }
 
 /// `sprung metrics`: the page's figures table for every suspension.
@@ -137,6 +141,7 @@ pub fn metrics_report(a: &Analysis) -> MetricsReport {
         body_accel: entry(s, Output::BodyAccel),
         body_disp: entry(s, Output::BodyDisp),
         comfort: a.get(s).comfort,
+        hardware: a.get(s).hardware,
     };
     MetricsReport {
         passive: block(Suspension::Passive),

@@ -11,6 +11,8 @@ pub mod element_ids;
 pub mod export;
 pub mod figures;
 pub mod format;
+pub mod hardware_controls;
+pub mod hardware_export;
 pub mod markup;
 pub mod permalink;
 pub mod pole_locus;

@@ -15,7 +15,7 @@
 
 use serde_json::Value;
 
-use crate::core::scenario::{Scenario, CONFIG_VERSION};
+use crate::core::scenario::{Preset, Scenario, CONFIG_VERSION};
 use crate::error::FieldError;
 use crate::present::controls::{self, Raw};
 
@@ -63,6 +63,8 @@ fn value_text(v: &Value) -> String {
         },
         Value::String(s) => s.clone(),
         Value::Bool(b) => b.to_string(),
+        // The one nullable number, actuator.max_force: null (unlimited) is written as the page's 0.
+        Value::Null => "0".into(),
         _ => String::new(),
     }
 }
@@ -103,18 +105,41 @@ fn unescape(s: &str) -> String {
 }
 
 /// The fragment (without `#`) for `s`: the version, then only the keys that differ from the defaults.
+///
+/// A scenario of the hardware mode ([`Scenario::hardware_on`]) is written relative to the "Realistic
+/// hardware" preset when that is shorter: `preset=realistic_hardware`, then only the keys that differ
+/// from the preset (so its link stays short). Every other scenario is written as before.
 pub fn encode(s: &Scenario) -> String {
-    // Noise keys are compared with the default noise; `noise` itself with "off".
+    let plain = encode_from(s, &Scenario::default(), None);
+    if !s.hardware_on() {
+        return plain;
+    }
+    let p = Preset::RealisticHardware;
+    let relative = encode_from(s, &p.scenario(), Some(p.key()));
+    if relative.len() < plain.len() {
+        relative
+    } else {
+        plain
+    }
+}
+
+/// The fragment of `s` relative to `base` (the defaults, or the preset `preset`).
+fn encode_from(s: &Scenario, base: &Scenario, preset: Option<&str>) -> String {
+    // Noise keys are compared with the base's noise (or the default noise); `noise` itself with the
+    // base's on/off.
     let mut defaults = leaves(&Scenario {
-        noise: Some(crate::core::scenario::Noise::default()),
-        ..Scenario::default()
+        noise: Some(base.noise.unwrap_or_default()),
+        ..base.clone()
     });
     for (p, v) in defaults.iter_mut() {
         if p == "noise" {
-            *v = Value::String("off".into());
+            *v = Value::String(if base.noise.is_some() { "on" } else { "off" }.into());
         }
     }
     let mut parts = vec![format!("v={CONFIG_VERSION}")];
+    if let Some(key) = preset {
+        parts.push(format!("preset={key}"));
+    }
     for (path, v) in leaves(s) {
         if path == "version" {
             continue;
@@ -188,10 +213,11 @@ fn apply_pair(s: &Scenario, key: &str, text: &str) -> Result<Scenario, FieldErro
 
 /// Applies `pairs` in order to the defaults, each only if it can be read.
 fn apply_all(
+    base: &Scenario,
     pairs: &[(String, String)],
     errors: &mut Vec<FieldError>,
 ) -> (Scenario, Vec<(String, String)>) {
-    let mut scenario = Scenario::default();
+    let mut scenario = base.clone();
     let mut applied = Vec::new();
     for (key, text) in pairs {
         if key.starts_with("noise.") && scenario.noise.is_none() {
@@ -238,6 +264,7 @@ pub fn decode(fragment: &str) -> Decoded {
 
 fn decode_unordered(fragment: &str) -> Decoded {
     let mut errors = Vec::new();
+    let mut base = Scenario::default();
     let mut pairs: Vec<(String, String)> = Vec::new();
     for p in fragment.split('&').filter(|p| !p.is_empty()) {
         let (k, v) = p.split_once('=').unwrap_or((p, ""));
@@ -256,13 +283,25 @@ fn decode_unordered(fragment: &str) -> Decoded {
             }
             continue;
         }
+        if key == "preset" {
+            match Preset::from_key(&text) {
+                Some(p) => base = p.scenario(),
+                None => errors.push(FieldError {
+                    field: "preset".into(),
+                    message: format!(
+                        "preset: no preset is called {text:?}; reading the link without it"
+                    ),
+                }),
+            }
+            continue;
+        }
         pairs.push((key, text));
     }
     // Noise switches first, so that noise.* keys apply to the noise they belong to.
     crate::numeric::sort_by(&mut pairs, |a, b| (a.0 != "noise").cmp(&(b.0 != "noise")));
 
     // Every readable pair at once: a valid link decodes exactly, whatever its order.
-    let (scenario, mut pairs) = apply_all(&pairs, &mut errors);
+    let (scenario, mut pairs) = apply_all(&base, &pairs, &mut errors);
     let mut validation = scenario.validate();
     if validation.is_ok() {
         return Decoded { scenario, errors };
@@ -287,7 +326,7 @@ fn decode_unordered(fragment: &str) -> Decoded {
             field: key,
             message: e.to_string(),
         });
-        let (candidate, remaining) = apply_all(&pairs, &mut Vec::new());
+        let (candidate, remaining) = apply_all(&base, &pairs, &mut Vec::new());
         pairs = remaining;
         validation = candidate.validate();
         if validation.is_ok() {
@@ -300,7 +339,7 @@ fn decode_unordered(fragment: &str) -> Decoded {
     }
     // A conflict that names no pair of its own: keep each pair only if the result stays valid.
     errors.extend(later);
-    let mut scenario = Scenario::default();
+    let mut scenario = base;
     for (key, text) in pairs {
         if key.starts_with("noise.") && scenario.noise.is_none() {
             continue;

@@ -29,6 +29,8 @@ pub struct Vehicle {
     pub tyre_stiffness: f64,
     /// bus, N·s/m.
     pub tyre_damping: f64,
+    /// The stroke: |x1| beyond it is "beyond the stroke" (a figure and a flag; the model stays linear), m.
+    pub max_travel: f64,
 }
 
 impl Default for Vehicle {
@@ -40,6 +42,7 @@ impl Default for Vehicle {
             suspension_damping: 1_544.0,
             tyre_stiffness: 100_000.0,
             tyre_damping: 0.0,
+            max_travel: 0.1,
         }
     }
 }
@@ -150,6 +153,10 @@ pub struct LqrConfig {
     pub r: f64,
     /// The largest accepted values, for `weighting = "output"`.
     pub limits: Limits,
+    /// `continuous` (CARE, the paper's) or `discrete` (DARE at `controller.sample_time`).
+    pub design: Design,
+    /// `full_state` (the paper's) or `sensors` (LQG: a Kalman filter on two sensors).
+    pub measurement: Measurement,
 }
 
 impl Default for LqrConfig {
@@ -159,6 +166,8 @@ impl Default for LqrConfig {
             q: vec![1e10, 1e8, 1.0, 1.0],
             r: 1.0,
             limits: Limits::default(),
+            design: Design::Continuous,
+            measurement: Measurement::FullState,
         }
     }
 }
@@ -345,6 +354,12 @@ pub struct Scenario {
     pub dt: f64,
     /// Settling band as a fraction of the response's scale (0.02 = 2 %).
     pub settling_band: f64,
+    /// The digital controller (issue 12; the default is the continuous one).
+    pub controller: Controller,
+    /// The actuator's limit and lag (the default is ideal).
+    pub actuator: Actuator,
+    /// The sensors' noise, for `lqr.measurement = "sensors"`.
+    pub sensors: Sensors,
 }
 
 impl Default for Scenario {
@@ -360,13 +375,20 @@ impl Default for Scenario {
             duration: 5.0,
             dt: 0.001,
             settling_band: 0.02,
+            controller: Controller::default(),
+            actuator: Actuator::default(),
+            sensors: Sensors::default(),
         }
     }
 }
 
+mod hardware;
 mod preset;
 mod validate;
 
+pub use hardware::{
+    Actuator, Controller, Design, Measurement, Sensors, ACCEL_DENSITY, TRAVEL_DENSITY,
+};
 pub use preset::Preset;
 
 #[cfg(test)]

@@ -17,6 +17,12 @@ pub enum Preset {
     /// Not the paper's: its vehicle, Q and R, with the PID tuned for the LQR's own cost on the random
     /// road (class C at 72 km/h) by `sprung tune-pid` (gains rounded to 4 digits).
     PidTuned,
+    /// Not the paper's: its car with real hardware (issue 12). A digital controller sampling at 1 ms
+    /// with one sample of computation delay; an actuator limited to ±2.5 kN with a first-order lag of
+    /// τ = 1/(2π·10 Hz) (a 10 Hz bandwidth); the LQR reading a MEMS body accelerometer and an LVDT
+    /// travel sensor through a Kalman filter, with the datasheet noise levels of
+    /// [`super::Sensors::default`] (300 µg/√Hz and 10 µm RMS in 250 Hz).
+    RealisticHardware,
 }
 
 impl Preset {
@@ -28,11 +34,12 @@ impl Preset {
     ];
 
     /// Every preset, the paper's first (the page's preset buttons).
-    pub const ALL: [Preset; 4] = [
+    pub const ALL: [Preset; 5] = [
         Preset::Nominal,
         Preset::SprungMassPlus20,
         Preset::WhiteNoise,
         Preset::PidTuned,
+        Preset::RealisticHardware,
     ];
 
     /// The key used in `paper_tables.json`, the CLI and the page.
@@ -42,6 +49,7 @@ impl Preset {
             Preset::SprungMassPlus20 => "sprung_mass_plus_20",
             Preset::WhiteNoise => "white_noise",
             Preset::PidTuned => "pid_tuned",
+            Preset::RealisticHardware => "realistic_hardware",
         }
     }
 
@@ -52,6 +60,7 @@ impl Preset {
             Preset::SprungMassPlus20 => "Paper — sprung mass +20 %",
             Preset::WhiteNoise => "Paper — white noise",
             Preset::PidTuned => "PID — tuned",
+            Preset::RealisticHardware => "Realistic hardware",
         }
     }
 
@@ -78,6 +87,15 @@ impl Preset {
                 let mut s = base;
                 (s.pid.body.kp, s.pid.body.ki, s.pid.body.kd) = (4518.0, 0.0, 3833.0);
                 (s.pid.travel.kp, s.pid.travel.ki, s.pid.travel.kd) = (8865.0, 0.0, 0.0);
+                s
+            }
+            Preset::RealisticHardware => {
+                let mut s = base;
+                s.controller.sample_time = 0.001;
+                s.controller.delay = true;
+                s.actuator.max_force = Some(2500.0);
+                s.actuator.time_constant = 1.0 / (2.0 * std::f64::consts::PI * 10.0);
+                s.lqr.measurement = super::Measurement::Sensors;
                 s
             }
         }

@@ -242,7 +242,7 @@ impl Scenario {
                 range: "between 0 and 1 (exclusive)".into(),
             });
         }
-        Ok(())
+        self.validate_hardware()
     }
 }
 

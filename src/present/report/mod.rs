@@ -125,6 +125,9 @@ pub struct SuspensionSummary {
     /// ISO 2631-1 comfort (aw and its label) and road holding (dynamic tyre load coefficient, working
     /// space), from [`crate::core::comfort`].
     pub comfort: Comfort,
+    /// Seconds at the force limit, beyond the stroke and off the road (hardware mode only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hardware: Option<crate::core::sampled::HardwareFigures>,
 }
 
 /// One scenario of the report.

@@ -181,6 +181,29 @@ pub(super) fn write_scenario(o: &mut String, sc: &ScenarioReport) {
             sig(c.working_space, 4),
         );
     }
+    if sc.suspensions.iter().any(|s| s.hardware.is_some()) {
+        let _ = writeln!(o);
+        let _ = writeln!(
+            o,
+            "Hardware (seconds of the window): the command at the force limit, |x1| beyond the stroke, the tyre off the road"
+        );
+        let _ = writeln!(
+            o,
+            "{:<12}  {:>12} {:>18} {:>14}",
+            "suspension", "at limit s", "beyond stroke s", "off road s"
+        );
+        for s in &sc.suspensions {
+            let h = s.hardware.unwrap_or_default();
+            let _ = writeln!(
+                o,
+                "{:<12}  {:>12} {:>18} {:>14}",
+                s.suspension.label(),
+                sig(h.at_limit, 4),
+                sig(h.beyond_stroke, 4),
+                sig(h.off_road, 4),
+            );
+        }
+    }
 }
 
 pub(super) fn write_differences(o: &mut String, r: &Report) {

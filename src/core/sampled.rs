@@ -1,0 +1,307 @@
+//! Exact simulation of a sampled (digital) controller, with the actuator's limit and lag.
+//!
+//! Between samples the plant, the road and the actuator are one linear system with two held inputs, the
+//! road rate zr' (constant over each time step, as in [`crate::core::simulate`]) and the command u (held
+//! by the zero-order hold): X = [x1..x4, (Fa if τ > 0), zr], X' = F X + G [zr'; u], discretised once at
+//! `dt` by one matrix exponential. So the response is exact between samples for any stiffness; no
+//! integrator is used.
+//!
+//! Every `steps_per_sample` steps (t_k = k·Ts) the controller reads m = [x, zr, Fa] (Fa: the force the
+//! actuator applies just before the sample), computes u_raw = c·ξ + d·m, clips it to ±max_force and
+//! holds it, from t_k, or with `controller.delay` from t_(k+1) (the command computed one sample
+//! earlier applies until then; 0 before the first). Its state steps ξ_(k+1) = A ξ + B m + e·u with u
+//! the command applied over the coming sample. Anti-windup: an integrator keeps its value when the
+//! command is clipped and its increment would push the command further the way it is clipped
+//! (c_i·Δξ_i·u_raw > 0).
+//!
+//! The figures of [`HardwareFigures`] are counted per time step of the trace.
+
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+use crate::core::comfort::G;
+use crate::core::digital::{Law, M, M_FORCE, M_ROAD};
+use crate::core::plant::Plant;
+use crate::core::simulate::Trace;
+use crate::core::Output;
+use crate::error::Result;
+use crate::numeric::discretise::discretise;
+
+/// The hardware figures of one response, in seconds of the window.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct HardwareFigures {
+    /// Time the command is clipped at ±max_force.
+    pub at_limit: f64,
+    /// Time with |x1| > vehicle.max_travel ("beyond the stroke").
+    pub beyond_stroke: f64,
+    /// Time the tyre's contact force (ms + mus)·g − kus·x3 − bus·x3' is negative ("off the road").
+    pub off_road: f64,
+}
+
+/// What the figures need of the vehicle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    pub max_travel: f64,
+    pub tyre_stiffness: f64,
+    pub tyre_damping: f64,
+    /// (ms + mus)·g, N.
+    pub static_load: f64,
+}
+
+impl Limits {
+    /// The limits of the plant vehicle of `s`.
+    pub fn of(s: &crate::core::scenario::Scenario) -> Limits {
+        let v = s.plant_vehicle();
+        Limits {
+            max_travel: v.max_travel,
+            tyre_stiffness: v.tyre_stiffness,
+            tyre_damping: v.tyre_damping,
+            static_load: (v.sprung_mass + v.unsprung_mass) * G,
+        }
+    }
+
+    /// The contact force for tyre deflection x3 and its rate x3'.
+    #[inline]
+    pub fn contact(&self, x3: f64, x3_rate: f64) -> f64 {
+        self.static_load - self.tyre_stiffness * x3 - self.tyre_damping * x3_rate
+    }
+}
+
+/// A sampled loop, ready to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sampled {
+    /// Plant states with the road (5 or 6).
+    np: usize,
+    lag: bool,
+    phi: Vec<f64>,
+    gamma_rate: Vec<f64>,
+    gamma_u: Vec<f64>,
+    law: Law,
+    steps_per_sample: usize,
+    delay: bool,
+    max_force: Option<f64>,
+    accel_row: [f64; 4],
+    accel_force: f64,
+    dt: f64,
+    limits: Limits,
+}
+
+impl Sampled {
+    /// `law` is the discrete law at period `steps_per_sample·dt`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        plant: &Plant,
+        tau: f64,
+        law: Law,
+        steps_per_sample: usize,
+        delay: bool,
+        max_force: Option<f64>,
+        dt: f64,
+        limits: Limits,
+    ) -> Result<Sampled> {
+        let lag = tau > 0.0;
+        let nx = if lag { 5 } else { 4 };
+        let np = nx + 1;
+        let mut f = DMatrix::<f64>::zeros(np, np);
+        let mut g = DMatrix::<f64>::zeros(np, 2);
+        for i in 0..4 {
+            for j in 0..4 {
+                f[(i, j)] = plant.a[(i, j)];
+            }
+            g[(i, 0)] = plant.b_road[i];
+            if lag {
+                f[(i, 4)] = plant.b_force[i];
+            } else {
+                g[(i, 1)] = plant.b_force[i];
+            }
+        }
+        if lag {
+            f[(4, 4)] = -1.0 / tau;
+            g[(4, 1)] = 1.0 / tau;
+        }
+        g[(nx, 0)] = 1.0;
+        let (phi, gamma) = discretise(&f, &g, dt)?;
+        let flat = |m: &DMatrix<f64>| -> Vec<f64> {
+            (0..m.nrows())
+                .flat_map(|i| (0..m.ncols()).map(move |j| (i, j)))
+                .map(|(i, j)| m[(i, j)])
+                .collect()
+        };
+        Ok(Sampled {
+            np,
+            lag,
+            phi: flat(&phi),
+            gamma_rate: gamma.column(0).iter().cloned().collect(),
+            gamma_u: gamma.column(1).iter().cloned().collect(),
+            law,
+            steps_per_sample: steps_per_sample.max(1),
+            delay,
+            max_force,
+            accel_row: [
+                plant.a[(1, 0)],
+                plant.a[(1, 1)],
+                plant.a[(1, 2)],
+                plant.a[(1, 3)],
+            ],
+            accel_force: plant.b_force[1],
+            dt,
+            limits,
+        })
+    }
+
+    /// Simulates from rest over the road samples `zr` (one per time sample).
+    pub fn run(&self, zr: &[f64]) -> (Trace, HardwareFigures) {
+        let len = zr.len();
+        let mut out: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; len]);
+        let mut figures = HardwareFigures::default();
+        if len == 0 {
+            return (Trace { signals: out }, figures);
+        }
+        let np = self.np;
+        let nr = np - 1;
+        let nc = self.law.order();
+        let mut x = vec![0.0; np];
+        let mut next = vec![0.0; np];
+        x[nr] = zr[0];
+        let mut xi = vec![0.0; nc];
+        let mut xi_next = vec![0.0; nc];
+        let mut m = [0.0; M];
+        let (mut held, mut held_sat) = (0.0, false);
+        let (mut pending, mut pending_sat) = (0.0, false);
+        let inv_dt = 1.0 / self.dt;
+        let (mut at_limit, mut beyond, mut off) = (0usize, 0usize, 0usize);
+        let mut v = 0.0;
+        for k in 0..len {
+            if k % self.steps_per_sample == 0 {
+                let fa_now = if self.lag { x[4] } else { held };
+                m[..4].copy_from_slice(&x[..4]);
+                m[M_ROAD] = zr[k];
+                m[M_FORCE] = fa_now;
+                let mut raw: f64 = self.law.d.iter().zip(&m).map(|(d, m)| d * m).sum();
+                raw += self.law.c.iter().zip(&xi).map(|(c, x)| c * x).sum::<f64>();
+                let (u, sat) = match self.max_force {
+                    Some(f) if raw > f => (f, true),
+                    Some(f) if raw < -f => (-f, true),
+                    _ => (raw, false),
+                };
+                let (applied, applied_sat) = if self.delay {
+                    let was = (pending, pending_sat);
+                    (pending, pending_sat) = (u, sat);
+                    was
+                } else {
+                    (u, sat)
+                };
+                for (i, nx) in xi_next.iter_mut().enumerate() {
+                    let mut s = self.law.e[i] * applied;
+                    for (j, xj) in xi.iter().enumerate() {
+                        s += self.law.a[(i, j)] * xj;
+                    }
+                    for (j, mj) in m.iter().enumerate() {
+                        s += self.law.b[(i, j)] * mj;
+                    }
+                    *nx = s;
+                }
+                if sat {
+                    for &i in &self.law.integrators {
+                        if self.law.c[i] * (xi_next[i] - xi[i]) * raw > 0.0 {
+                            xi_next[i] = xi[i];
+                        }
+                    }
+                }
+                std::mem::swap(&mut xi, &mut xi_next);
+                (held, held_sat) = (applied, applied_sat);
+            }
+            let force = if self.lag { x[4] } else { held };
+            let accel: f64 = self
+                .accel_row
+                .iter()
+                .zip(&x[..4])
+                .map(|(a, x)| a * x)
+                .sum::<f64>()
+                + self.accel_force * force;
+            let sample = [x[0], accel, x[0] + x[2] + zr[k], x[2], force];
+            for (o, value) in Output::ALL.iter().zip(sample) {
+                out[o.index()][k] = value;
+            }
+            if k + 1 < len {
+                v = (zr[k + 1] - zr[k]) * inv_dt;
+            }
+            beyond += usize::from(x[0].abs() > self.limits.max_travel);
+            off += usize::from(self.limits.contact(x[2], x[3] - v) < 0.0);
+            if k + 1 == len {
+                break;
+            }
+            at_limit += usize::from(held_sat);
+            for (i, nx) in next.iter_mut().enumerate() {
+                let row = &self.phi[i * np..(i + 1) * np];
+                *nx = row.iter().zip(&x).map(|(p, x)| p * x).sum::<f64>()
+                    + self.gamma_rate[i] * v
+                    + self.gamma_u[i] * held;
+            }
+            std::mem::swap(&mut x, &mut next);
+            x[nr] = zr[k + 1];
+        }
+        figures.at_limit = at_limit as f64 * self.dt;
+        figures.beyond_stroke = beyond as f64 * self.dt;
+        figures.off_road = off as f64 * self.dt;
+        (Trace { signals: out }, figures)
+    }
+}
+
+/// The stroke and contact figures of a continuous loop's trace. The contact force needs x3' = x4 − zr',
+/// which the trace does not hold: with tyre damping (bus ≠ 0) it comes from `states`, the plant states
+/// at each sample (from [`plant_states`]); with bus = 0 the tyre deflection alone gives it.
+pub fn trace_figures(
+    trace: &Trace,
+    zr: &[f64],
+    dt: f64,
+    limits: &Limits,
+    x4: Option<&[f64]>,
+) -> HardwareFigures {
+    let travel = trace.get(Output::Travel);
+    let tyre = trace.get(Output::TyreDefl);
+    let beyond = travel
+        .iter()
+        .filter(|x| x.abs() > limits.max_travel)
+        .count();
+    let mut off = 0usize;
+    let mut v = 0.0;
+    for (k, x3) in tyre.iter().enumerate() {
+        if k + 1 < zr.len() {
+            v = (zr[k + 1] - zr[k]) / dt;
+        }
+        let rate = x4.map_or(0.0, |x4| x4.get(k).copied().unwrap_or(0.0) - v);
+        off += usize::from(limits.contact(*x3, rate) < 0.0);
+    }
+    HardwareFigures {
+        at_limit: 0.0,
+        beyond_stroke: beyond as f64 * dt,
+        off_road: off as f64 * dt,
+    }
+}
+
+/// The wheel velocity x4 at each sample of a continuous loop discretised as `d`.
+pub fn wheel_velocity(d: &crate::core::simulate::Discrete, zr: &[f64]) -> Vec<f64> {
+    let n = d.n;
+    let mut x = vec![0.0; n];
+    let mut next = vec![0.0; n];
+    let mut out = Vec::with_capacity(zr.len());
+    if n < 5 || d.phi.len() != n * n {
+        return vec![0.0; zr.len()];
+    }
+    x[n - 1] = zr.first().copied().unwrap_or(0.0);
+    for k in 0..zr.len() {
+        out.push(x[3]);
+        if k + 1 == zr.len() {
+            break;
+        }
+        let v = (zr[k + 1] - zr[k]) / d.dt;
+        for (i, nx) in next.iter_mut().enumerate() {
+            let row = &d.phi[i * n..(i + 1) * n];
+            *nx = row.iter().zip(&x).map(|(p, x)| p * x).sum::<f64>() + d.gamma[i] * v;
+        }
+        std::mem::swap(&mut x, &mut next);
+        x[n - 1] = zr[k + 1];
+    }
+    out
+}
