@@ -223,11 +223,16 @@ impl Sampled {
             for (o, value) in Output::ALL.iter().zip(sample) {
                 out[o.index()][k] = value;
             }
+            let v_before = v;
             if k + 1 < len {
                 v = (zr[k + 1] - zr[k]) * inv_dt;
             }
             beyond += usize::from(x[0].abs() > self.limits.max_travel);
-            off += usize::from(self.limits.contact(x[2], x[3] - v) < 0.0);
+            off += usize::from(
+                self.limits
+                    .contact(x[2], x[3] - road_rate_at(k, len, v_before, v))
+                    < 0.0,
+            );
             if k + 1 == len {
                 break;
             }
@@ -245,6 +250,21 @@ impl Sampled {
         figures.beyond_stroke = beyond as f64 * self.dt;
         figures.off_road = off as f64 * self.dt;
         (Trace { signals: out }, figures)
+    }
+}
+
+/// The road rate zr' at sample `k` of `len`, for the contact force: the road is linear between samples,
+/// so at a sample its slope jumps from `before` (the step ending there) to `after` (the step starting
+/// there); the mean of the two is taken (the first sample has only `after`, the last only `before`).
+/// For a smooth road this is the central difference, within O(dt²) of its derivative.
+#[inline]
+fn road_rate_at(k: usize, len: usize, before: f64, after: f64) -> f64 {
+    if k == 0 {
+        after
+    } else if k + 1 >= len {
+        before
+    } else {
+        0.5 * (before + after)
     }
 }
 
@@ -267,10 +287,12 @@ pub fn trace_figures(
     let mut off = 0usize;
     let mut v = 0.0;
     for (k, x3) in tyre.iter().enumerate() {
+        let v_before = v;
         if k + 1 < zr.len() {
             v = (zr[k + 1] - zr[k]) / dt;
         }
-        let rate = x4.map_or(0.0, |x4| x4.get(k).copied().unwrap_or(0.0) - v);
+        let zr_rate = road_rate_at(k, zr.len(), v_before, v);
+        let rate = x4.map_or(0.0, |x4| x4.get(k).copied().unwrap_or(0.0) - zr_rate);
         off += usize::from(limits.contact(*x3, rate) < 0.0);
     }
     HardwareFigures {
