@@ -100,7 +100,7 @@ fn a_limited_force_never_exceeds_the_limit_and_the_time_at_it_is_counted() {
             let peak = max_abs(f);
             assert!(peak <= 500.0 * (1.0 + 1e-12), "{which:?} τ = {tau}: {peak}");
             // Unlimited, both ask for more than 500 N on the bump, so they reach the limit.
-            let h = a.get(which).hardware.unwrap();
+            let h = a.get(which).hardware.clone().unwrap();
             assert!(h.at_limit > 0.0, "{which:?}: {h:?}");
             if tau == 0.0 {
                 // Without lag the force is the clipped command: exactly ±500 N for as long as it is
@@ -388,7 +388,7 @@ fn stroke_and_tyre_contact_are_timed() {
     let load = (v.sprung_mass + v.unsprung_mass) * 9.806_65;
     for which in Suspension::ALL {
         let r = a.get(which);
-        let h = r.hardware.unwrap();
+        let h = r.hardware.clone().unwrap();
         let x1 = r.trace.get(Output::Travel);
         let x3 = r.trace.get(Output::TyreDefl);
         let beyond = x1.iter().filter(|x| x.abs() > 0.02).count() as f64 * s.dt;
@@ -438,7 +438,7 @@ fn tyre_damping_enters_the_contact_force() {
                     .filter(|&k| load - v.tyre_stiffness * x3[k] - bus * rate(k) < 0.0)
                     .count()
             };
-            let got = (r.hardware.unwrap().off_road / s.dt).round() as usize;
+            let got = (r.hardware.as_ref().unwrap().off_road / s.dt).round() as usize;
             let (with, without) = (count(v.tyre_damping), count(0.0));
             if w == Suspension::Passive {
                 assert!(with > 0 && with != without, "{w:?}: {with} {without}");

@@ -16,7 +16,9 @@ fn sprung(args: &[&str], config: Option<&str>) -> Run {
     let path = std::env::temp_dir().join(format!(
         "sprung-hw-{}-{:x}.json",
         std::process::id(),
-        config.map_or(0, |c| c.bytes().fold(7u64, |h, b| h.wrapping_mul(31) ^ b as u64))
+        config.map_or(0, |c| c
+            .bytes()
+            .fold(7u64, |h, b| h.wrapping_mul(31) ^ b as u64))
     ));
     let mut all: Vec<String> = args.iter().map(|s| s.to_string()).collect();
     if let Some(c) = config {
@@ -107,7 +109,10 @@ fn out_of_range_hardware_values_are_named() {
         assert_rejected("controller.sample_time", v, "");
     }
     // A sample time that is a multiple within rounding is accepted (0.003 / 0.001 = 2.9999999999999996).
-    let r = sprung(&["metrics"], Some(r#"{"controller": {"sample_time": 0.003}}"#));
+    let r = sprung(
+        &["metrics"],
+        Some(r#"{"controller": {"sample_time": 0.003}}"#),
+    );
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     // A non-positive force limit.
     for v in ["0", "-2500", "-1e-300"] {

@@ -336,7 +336,10 @@ impl Engine {
             let reuse = !job.rec.road && !job.rec.discretised[stage];
             let on = s.hardware_on();
             let (trace, figures) = match (&self.last, reuse) {
-                (Some(last), true) => (last.get(which).trace.clone(), last.get(which).hardware),
+                (Some(last), true) => (
+                    last.get(which).trace.clone(),
+                    last.get(which).hardware.clone(),
+                ),
                 _ => {
                     job.rec.simulated[stage] = true;
                     let slot = &job.slots[stage];
@@ -415,7 +418,7 @@ impl Engine {
                 pole_zero: slot.pole_zero.clone(),
                 comfort,
                 random_road: slot.random_road.2.clone(),
-                hardware: job.hardware_figures[i],
+                hardware: job.hardware_figures[i].take(),
             });
         }
         job.stage += 1;

@@ -27,15 +27,72 @@ use crate::core::Output;
 use crate::error::Result;
 use crate::numeric::discretise::discretise;
 
+/// What a shaded span of a time chart marks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Flag {
+    /// |x1| beyond vehicle.max_travel.
+    BeyondStroke,
+    /// The tyre's contact force below 0.
+    OffRoad,
+}
+
+/// A run of samples with a flag: from the time of its first sample to one step after its last.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Span {
+    pub flag: Flag,
+    pub from: f64,
+    pub to: f64,
+}
+
+/// Collects the runs of flagged samples.
+#[derive(Debug, Default)]
+struct Spans {
+    open: [Option<usize>; 2],
+    spans: Vec<Span>,
+}
+
+impl Spans {
+    const FLAGS: [Flag; 2] = [Flag::BeyondStroke, Flag::OffRoad];
+
+    #[inline]
+    fn mark(&mut self, k: usize, i: usize, on: bool, dt: f64) {
+        match (self.open[i], on) {
+            (None, true) => self.open[i] = Some(k),
+            (Some(k0), false) => {
+                self.spans.push(Span {
+                    flag: Self::FLAGS[i],
+                    from: k0 as f64 * dt,
+                    to: k as f64 * dt,
+                });
+                self.open[i] = None;
+            }
+            _ => {}
+        }
+    }
+
+    fn finish(mut self, len: usize, dt: f64) -> Vec<Span> {
+        for i in 0..2 {
+            self.mark(len, i, false, dt);
+        }
+        self.spans
+    }
+}
+
 /// The hardware figures of one response, in seconds of the window.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct HardwareFigures {
     /// Time the command is clipped at ±max_force.
     pub at_limit: f64,
     /// Time with |x1| > vehicle.max_travel ("beyond the stroke").
     pub beyond_stroke: f64,
     /// Time the tyre's contact force (ms + mus)·g − kus·x3 − bus·x3' is negative ("off the road").
+    /// (The issue writes kus·x3 + bus·x3' + (ms + mus)·g; with x3 = zus − zr a positive x3 stretches the
+    /// tyre, so the force that holds the wheel on the road falls with it: the signs here.)
     pub off_road: f64,
+    /// The runs of samples beyond the stroke and off the road (the time charts shade them).
+    #[serde(skip)]
+    pub spans: Vec<Span>,
 }
 
 /// What the figures need of the vehicle.
@@ -171,6 +228,7 @@ impl Sampled {
         let inv_dt = 1.0 / self.dt;
         let (mut at_limit, mut beyond, mut off) = (0usize, 0usize, 0usize);
         let mut v = 0.0;
+        let mut spans = Spans::default();
         for k in 0..len {
             if k % self.steps_per_sample == 0 {
                 let fa_now = if self.lag { x[4] } else { held };
@@ -227,12 +285,15 @@ impl Sampled {
             if k + 1 < len {
                 v = (zr[k + 1] - zr[k]) * inv_dt;
             }
-            beyond += usize::from(x[0].abs() > self.limits.max_travel);
-            off += usize::from(
-                self.limits
-                    .contact(x[2], x[3] - road_rate_at(k, len, v_before, v))
-                    < 0.0,
-            );
+            let is_beyond = x[0].abs() > self.limits.max_travel;
+            let is_off = self
+                .limits
+                .contact(x[2], x[3] - road_rate_at(k, len, v_before, v))
+                < 0.0;
+            beyond += usize::from(is_beyond);
+            off += usize::from(is_off);
+            spans.mark(k, 0, is_beyond, self.dt);
+            spans.mark(k, 1, is_off, self.dt);
             if k + 1 == len {
                 break;
             }
@@ -249,6 +310,7 @@ impl Sampled {
         figures.at_limit = at_limit as f64 * self.dt;
         figures.beyond_stroke = beyond as f64 * self.dt;
         figures.off_road = off as f64 * self.dt;
+        figures.spans = spans.finish(len, self.dt);
         (Trace { signals: out }, figures)
     }
 }
@@ -280,10 +342,13 @@ pub fn trace_figures(
 ) -> HardwareFigures {
     let travel = trace.get(Output::Travel);
     let tyre = trace.get(Output::TyreDefl);
-    let beyond = travel
-        .iter()
-        .filter(|x| x.abs() > limits.max_travel)
-        .count();
+    let mut spans = Spans::default();
+    let mut beyond = 0usize;
+    for (k, x1) in travel.iter().enumerate() {
+        let on = x1.abs() > limits.max_travel;
+        beyond += usize::from(on);
+        spans.mark(k, 0, on, dt);
+    }
     let mut off = 0usize;
     let mut v = 0.0;
     for (k, x3) in tyre.iter().enumerate() {
@@ -293,12 +358,15 @@ pub fn trace_figures(
         }
         let zr_rate = road_rate_at(k, zr.len(), v_before, v);
         let rate = x4.map_or(0.0, |x4| x4.get(k).copied().unwrap_or(0.0) - zr_rate);
-        off += usize::from(limits.contact(*x3, rate) < 0.0);
+        let on = limits.contact(*x3, rate) < 0.0;
+        off += usize::from(on);
+        spans.mark(k, 1, on, dt);
     }
     HardwareFigures {
         at_limit: 0.0,
         beyond_stroke: beyond as f64 * dt,
         off_road: off as f64 * dt,
+        spans: spans.finish(tyre.len().max(travel.len()), dt),
     }
 }
 

@@ -47,6 +47,8 @@ pub enum ElementId {
     Comfort,
     /// The random-road figures table.
     RandomRoad,
+    /// The hardware row: time at the force limit, beyond the stroke, off the road (issue 12).
+    Hardware,
     /// The figures table.
     Metrics,
     /// The "Cost on a random road" panel.
@@ -59,7 +61,7 @@ pub enum ElementId {
 
 impl ElementId {
     /// Every element of the table, in page order.
-    pub const ALL: [ElementId; 25] = [
+    pub const ALL: [ElementId; 26] = [
         ElementId::ImportFile,
         ElementId::Share,
         ElementId::Status,
@@ -80,6 +82,7 @@ impl ElementId {
         ElementId::Badges,
         ElementId::Comfort,
         ElementId::RandomRoad,
+        ElementId::Hardware,
         ElementId::Metrics,
         ElementId::CostPanel,
         ElementId::TunePid,
@@ -110,6 +113,7 @@ impl ElementId {
             ElementId::Badges => "badges",
             ElementId::Comfort => "comfort",
             ElementId::RandomRoad => "random-road",
+            ElementId::Hardware => "hardware",
             ElementId::Metrics => "metrics",
             ElementId::CostPanel => "cost-panel",
             ElementId::TunePid => "tune-pid",

@@ -141,7 +141,7 @@ pub fn metrics_report(a: &Analysis) -> MetricsReport {
         body_accel: entry(s, Output::BodyAccel),
         body_disp: entry(s, Output::BodyDisp),
         comfort: a.get(s).comfort,
-        hardware: a.get(s).hardware,
+        hardware: a.get(s).hardware.clone(),
     };
     MetricsReport {
         passive: block(Suspension::Passive),

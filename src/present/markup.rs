@@ -86,6 +86,7 @@ pub fn shell() -> String {
       <div id="{badges}" class="badges"></div>
       <div id="{comfort}" class="comfort-row" aria-label="comfort and road holding (ISO 2631-1)"></div>
       <div id="{random_road}" class="road-row" aria-label="stationary random-road figures (ISO 8608)"></div>
+      <div id="{hardware}" class="hardware-row" aria-label="hardware: force limit, stroke and tyre contact"></div>
       <table id="{metrics}"></table>
       <section id="{cost_panel}" class="cost-panel" aria-label="cost on a random road"></section>
     </section>
@@ -106,6 +107,7 @@ pub fn shell() -> String {
         tune_cancel = ElementId::TuneCancel.id(),
         tune_progress = ElementId::TuneProgress.id(),
         random_road = ElementId::RandomRoad.id(),
+        hardware = ElementId::Hardware.id(),
         pole_readout = ElementId::PoleReadout.id(),
         controls = controls::markup(),
         tabs = tabs(),

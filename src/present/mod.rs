@@ -13,6 +13,7 @@ pub mod figures;
 pub mod format;
 pub mod hardware_controls;
 pub mod hardware_export;
+pub mod hardware_figures;
 pub mod markup;
 pub mod permalink;
 pub mod pole_locus;

@@ -7,7 +7,7 @@ use web_sys::Element;
 use super::dom::query;
 use crate::core::analysis::Analysis;
 use crate::present::element_ids::ElementId;
-use crate::present::{cost_panel, figures};
+use crate::present::{cost_panel, figures, hardware_figures};
 
 /// Fills the figures of `a`, with the tuned PID's cost `tuned` in the cost panel.
 pub fn render(root: &Element, a: &Analysis, tuned: Option<f64>) {
@@ -16,6 +16,7 @@ pub fn render(root: &Element, a: &Analysis, tuned: Option<f64>) {
         (ElementId::Badges, figures::badges(a)),
         (ElementId::Comfort, figures::comfort_row(a)),
         (ElementId::RandomRoad, figures::random_road_row(a)),
+        (ElementId::Hardware, hardware_figures::hardware_row(a)),
         (ElementId::CostPanel, cost_panel::panel(a, tuned)),
     ] {
         if let Some(e) = query(root, &id.selector()) {

@@ -28,6 +28,7 @@ mod axis;
 mod decimate;
 mod error;
 mod frame;
+mod hardware_shading;
 mod legend;
 mod lines;
 mod poles;

@@ -147,6 +147,8 @@ pub fn draw_time<DB: DrawingBackend>(
         ROAD_COLOUR.stroke_width(style.stroke(1.5)),
         None,
     )?;
+    // The hardware mode's flags, under the lines.
+    let shaded = super::hardware_shading::shade(&plot, a, &x_axis, &y_axis)?;
     for l in &lines {
         let pts: Vec<(f64, f64)> = decimate(t, l.y, xr, columns)
             .into_iter()
@@ -197,6 +199,13 @@ pub fn draw_time<DB: DrawingBackend>(
         colour: ROAD_COLOUR,
         swatch: Swatch::Line { dashed: false },
     });
+    if shaded {
+        entries.push(LegendEntry {
+            label: "bands: beyond stroke (top), off road (bottom)".into(),
+            colour: ROAD_COLOUR,
+            swatch: Swatch::Line { dashed: true },
+        });
+    }
     if style.legend {
         legend(&plot, &entries, style, &drawn)?;
     }

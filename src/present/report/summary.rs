@@ -108,6 +108,6 @@ pub(super) fn summarise(s: Suspension, a: &Analysis) -> SuspensionSummary {
         axis_poles: axis,
         stability_text,
         comfort: r.comfort,
-        hardware: r.hardware,
+        hardware: r.hardware.clone(),
     }
 }

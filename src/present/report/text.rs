@@ -193,7 +193,7 @@ pub(super) fn write_scenario(o: &mut String, sc: &ScenarioReport) {
             "suspension", "at limit s", "beyond stroke s", "off road s"
         );
         for s in &sc.suspensions {
-            let h = s.hardware.unwrap_or_default();
+            let h = s.hardware.clone().unwrap_or_default();
             let _ = writeln!(
                 o,
                 "{:<12}  {:>12} {:>18} {:>14}",
