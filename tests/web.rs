@@ -1068,3 +1068,66 @@ async fn tune_pid_loads_the_tuned_gains_as_one_history_entry_and_the_cost_panel_
     // Drop the forward entry that back left, so that later tests count their own entries.
     let _ = history.push_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some("#"));
 }
+
+#[wasm_bindgen_test]
+async fn the_realistic_hardware_preset_changes_the_figures_and_the_link_carries_it() {
+    use sprung::Preset;
+    let (root, app) = fresh_app(Scenario::default());
+    next_frame().await;
+    // Without hardware the hardware row is empty and the figures are the paper's case.
+    assert_eq!(q(&root, "#hardware").inner_html(), "");
+    let before = cell(&root, Output::BodyAccel, Suspension::Lqr, 1);
+    click(&root, "button[data-preset=realistic_hardware]");
+    frames(2).await;
+    let want = Preset::RealisticHardware.scenario();
+    assert_eq!(app.scenario(), want);
+    // The Hardware group shows the preset's values.
+    assert_eq!(number_box(&root, "controller.sample_time").value(), "0.001");
+    assert_eq!(number_box(&root, "actuator.max_force").value(), "2500");
+    let delay: HtmlInputElement = q(&root, "input[name=\"controller.delay\"]")
+        .dyn_into()
+        .unwrap();
+    assert!(delay.checked());
+    // The figures are the core's for that scenario, and they changed.
+    let core = Analysis::run(&want).unwrap();
+    for s in [Suspension::Pid, Suspension::Lqr] {
+        assert_peak_cell(&root, &core, Output::BodyAccel, s);
+        assert_peak_cell(&root, &core, Output::Travel, s);
+    }
+    assert_ne!(cell(&root, Output::BodyAccel, Suspension::Lqr, 1), before);
+    // The hardware row carries the core's times, to the bit.
+    for s in Suspension::ALL {
+        let f = core.get(s).hardware.clone().unwrap();
+        for (key, v) in [
+            ("at_limit", f.at_limit),
+            ("beyond_stroke", f.beyond_stroke),
+            ("off_road", f.off_road),
+        ] {
+            let sel = format!("#hardware [data-suspension={}][data-figure={key}]", s.key());
+            let shown: f64 = q(&root, &sel)
+                .get_attribute("data-value")
+                .unwrap()
+                .parse()
+                .unwrap();
+            assert_eq!(shown, v, "{sel}");
+        }
+    }
+    // The link carries it: it decodes to the preset's scenario, and the address shows it.
+    let link = app.permalink();
+    assert!(link.contains("preset=realistic_hardware"), "{link}");
+    let decoded = sprung::present::permalink::decode(&link);
+    assert!(decoded.errors.is_empty(), "{:?}", decoded.errors);
+    assert_eq!(decoded.scenario, want);
+    let hash = web_sys::window().unwrap().location().hash().unwrap();
+    assert_eq!(hash.trim_start_matches('#'), link);
+    // A hardware key moved from the preset travels in the link too.
+    type_into(&root, "actuator.max_force", "1500");
+    frames(2).await;
+    assert_eq!(app.scenario().actuator.max_force, Some(1500.0));
+    let decoded = sprung::present::permalink::decode(&app.permalink());
+    assert_eq!(decoded.scenario.actuator.max_force, Some(1500.0));
+    // 0 in the force box is no limit.
+    type_into(&root, "actuator.max_force", "0");
+    frames(2).await;
+    assert_eq!(app.scenario().actuator.max_force, None);
+}

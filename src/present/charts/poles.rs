@@ -208,6 +208,23 @@ pub fn draw_pole_zero_with<DB: DrawingBackend>(
             plot.draw(&(EmptyElement::at(at) + cross))?;
         }
     }
+    // LQG (hardware mode): the estimator poles eig(A − LC), boxed in the LQR's colour, apart from
+    // its regulator poles (separation).
+    let mut boxed = false;
+    let estimator = a.hardware.as_ref().and_then(|h| h.kalman.as_ref());
+    for p in estimator.map_or(&[][..], |k| &k.poles[..]) {
+        if !inside(p[0], p[1]) {
+            continue;
+        }
+        let at = (scale.forward(p[0]), scale.forward(p[1]));
+        let b = (1.6 * r as f64) as i32;
+        let square = PathElement::new(
+            vec![(-b, -b), (b, -b), (b, b), (-b, b), (-b, -b)],
+            colour(crate::core::Suspension::Lqr).stroke_width(style.stroke(1.2)),
+        );
+        plot.draw(&(EmptyElement::at(at) + square))?;
+        boxed = true;
+    }
 
     let mut entries: Vec<LegendEntry> = a
         .suspensions
@@ -227,6 +244,13 @@ pub fn draw_pole_zero_with<DB: DrawingBackend>(
         colour: style.fg(),
         swatch: Swatch::None,
     });
+    if boxed {
+        entries.push(LegendEntry {
+            label: "□ LQR estimator poles".into(),
+            colour: colour(crate::core::Suspension::Lqr),
+            swatch: Swatch::None,
+        });
+    }
     if any_cancel {
         entries.push(LegendEntry {
             label: "faint ring: zero on a pole".into(),
