@@ -52,7 +52,8 @@ fn sampling_at_dt_converges_to_the_continuous_loop_at_first_order() {
         s.pid = p.pid;
         s.pid.body.ki = 2000.0;
     };
-    let cases: [(Suspension, Output, &dyn Fn(&mut Scenario)); 4] = [
+    type Tune<'a> = &'a dyn Fn(&mut Scenario);
+    let cases: [(Suspension, Output, Tune); 4] = [
         (Suspension::Lqr, Output::BodyDisp, &|_| {}),
         (Suspension::Lqr, Output::Force, &|_| {}),
         (Suspension::Pid, Output::BodyDisp, &stable_pid),
@@ -382,7 +383,7 @@ fn stroke_and_tyre_contact_are_timed() {
     let mut s = Scenario::default();
     s.road.kind = sprung::core::scenario::RoadKind::Step;
     s.road.height = 0.3;
-    s.vehicle.max_travel = 0.02;
+    s.max_travel = 0.02;
     let a = Analysis::run(&s).unwrap();
     let v = s.plant_vehicle();
     let load = (v.sprung_mass + v.unsprung_mass) * 9.806_65;
@@ -425,7 +426,7 @@ fn tyre_damping_enters_the_contact_force() {
         s.road.height = 0.15;
         s.controller.sample_time = sample_time;
         // A stroke other than the default turns the hardware figures on.
-        s.vehicle.max_travel = 0.2;
+        s.max_travel = 0.2;
         let a = Analysis::run(&s).unwrap();
         let v = s.plant_vehicle();
         let load = (v.sprung_mass + v.unsprung_mass) * 9.806_65;

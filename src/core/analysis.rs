@@ -97,6 +97,8 @@ struct LoopKey {
     k: Option<[f64; 4]>,
     /// The hardware keys the loop depends on (only with [`Scenario::hardware_loops`]).
     hardware: Option<HardwareKey>,
+    /// The stroke and whether the hardware figures are on (they are computed with the simulation).
+    figures: (f64, bool),
 }
 
 /// What a hardware loop depends on besides the plant, dt, the PID and K.
@@ -261,6 +263,7 @@ impl Engine {
                         sensors: s.sensors,
                         gains: g.clone(),
                     }),
+                figures: (s.max_travel, s.hardware_on()),
             };
             match &self.loops[which.index()] {
                 Some(slot) if slot.key == key => {

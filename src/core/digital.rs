@@ -93,8 +93,8 @@ impl Law {
     /// u = −K x.
     pub fn state_feedback(k: &[f64; 4]) -> Law {
         let mut law = Law::empty();
-        for j in 0..4 {
-            law.d[j] = -k[j];
+        for (d, k) in law.d.iter_mut().zip(k) {
+            *d = -k;
         }
         law
     }

@@ -110,7 +110,7 @@ impl Limits {
     pub fn of(s: &crate::core::scenario::Scenario) -> Limits {
         let v = s.plant_vehicle();
         Limits {
-            max_travel: v.max_travel,
+            max_travel: s.max_travel,
             tyre_stiffness: v.tyre_stiffness,
             tyre_damping: v.tyre_damping,
             static_load: (v.sprung_mass + v.unsprung_mass) * G,

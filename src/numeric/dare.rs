@@ -228,13 +228,13 @@ pub fn dare_cross(
         let Ok(dp) = stein(&acl, &res) else { break };
         let candidate = sym(&(&p + dp));
         let (res_c, rel_c, k_c) = residual(phi, gamma, q, r, n, &candidate)?;
-        if !(rel_c < rel) {
+        if rel_c.is_nan() || rel_c >= rel {
             break;
         }
         (p, res, rel, k) = (candidate, res_c, rel_c, k_c);
     }
     let radius = spectral_radius(&(phi - gamma * &k))?;
-    if !(radius < 1.0) {
+    if radius.is_nan() || radius >= 1.0 {
         return Err(Error::NoStabilisingSolution {
             reason: format!(
                 "the discrete closed loop has spectral radius {radius} (a mode on or outside the unit \
@@ -242,7 +242,7 @@ pub fn dare_cross(
             ),
         });
     }
-    if !(rel <= ACCEPT_RESIDUAL) {
+    if rel.is_nan() || rel > ACCEPT_RESIDUAL {
         return Err(Error::NotConverged {
             what: "the discrete Riccati equation".into(),
             iterations: steps,

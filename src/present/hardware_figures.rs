@@ -35,7 +35,7 @@ pub fn caption(s: &Scenario) -> String {
     if s.lqr.measurement == Measurement::Sensors {
         parts.push("LQR from sensors (Kalman filter)".into());
     }
-    parts.push(format!("stroke ±{:.0} mm", 1000.0 * s.vehicle.max_travel));
+    parts.push(format!("stroke ±{:.0} mm", 1000.0 * s.max_travel));
     parts.join(" · ")
 }
 

@@ -122,7 +122,116 @@ impl Measurement {
     }
 }
 
-use super::Scenario;
+use super::{LqrConfig, Noise, PidConfig, Road, Scenario, Vehicle};
+
+/// [`Vehicle`] with the stroke, as the config's `vehicle` object holds them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct VehicleRepr {
+    pub sprung_mass: f64,
+    pub unsprung_mass: f64,
+    pub suspension_stiffness: f64,
+    pub suspension_damping: f64,
+    pub tyre_stiffness: f64,
+    pub tyre_damping: f64,
+    pub max_travel: f64,
+}
+
+impl Default for VehicleRepr {
+    fn default() -> Self {
+        let s = Scenario::default();
+        VehicleRepr::of(&s.vehicle, s.max_travel)
+    }
+}
+
+impl VehicleRepr {
+    fn of(v: &Vehicle, max_travel: f64) -> VehicleRepr {
+        VehicleRepr {
+            sprung_mass: v.sprung_mass,
+            unsprung_mass: v.unsprung_mass,
+            suspension_stiffness: v.suspension_stiffness,
+            suspension_damping: v.suspension_damping,
+            tyre_stiffness: v.tyre_stiffness,
+            tyre_damping: v.tyre_damping,
+            max_travel,
+        }
+    }
+}
+
+/// The config's form of a [`Scenario`] (its JSON schema, key for key): the same fields in the same
+/// order, with the stroke in `vehicle`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ScenarioRepr {
+    pub version: u32,
+    pub vehicle: VehicleRepr,
+    pub sprung_mass_error: f64,
+    pub lqr: LqrConfig,
+    pub pid: PidConfig,
+    pub road: Road,
+    pub noise: Option<Noise>,
+    pub duration: f64,
+    pub dt: f64,
+    pub settling_band: f64,
+    pub controller: Controller,
+    pub actuator: Actuator,
+    pub sensors: Sensors,
+}
+
+impl Default for ScenarioRepr {
+    fn default() -> Self {
+        ScenarioRepr::from(Scenario::default())
+    }
+}
+
+impl From<Scenario> for ScenarioRepr {
+    fn from(s: Scenario) -> ScenarioRepr {
+        ScenarioRepr {
+            version: s.version,
+            vehicle: VehicleRepr::of(&s.vehicle, s.max_travel),
+            sprung_mass_error: s.sprung_mass_error,
+            lqr: s.lqr,
+            pid: s.pid,
+            road: s.road,
+            noise: s.noise,
+            duration: s.duration,
+            dt: s.dt,
+            settling_band: s.settling_band,
+            controller: s.controller,
+            actuator: s.actuator,
+            sensors: s.sensors,
+        }
+    }
+}
+
+impl From<ScenarioRepr> for Scenario {
+    fn from(r: ScenarioRepr) -> Scenario {
+        let v = r.vehicle;
+        Scenario {
+            version: r.version,
+            vehicle: Vehicle {
+                sprung_mass: v.sprung_mass,
+                unsprung_mass: v.unsprung_mass,
+                suspension_stiffness: v.suspension_stiffness,
+                suspension_damping: v.suspension_damping,
+                tyre_stiffness: v.tyre_stiffness,
+                tyre_damping: v.tyre_damping,
+            },
+            sprung_mass_error: r.sprung_mass_error,
+            lqr: r.lqr,
+            pid: r.pid,
+            road: r.road,
+            noise: r.noise,
+            duration: r.duration,
+            dt: r.dt,
+            settling_band: r.settling_band,
+            controller: r.controller,
+            actuator: r.actuator,
+            sensors: r.sensors,
+            max_travel: v.max_travel,
+        }
+    }
+}
 use crate::error::{Error, Result};
 
 /// The largest time constant accepted, s (a slower actuator does nothing in any window we simulate).
@@ -142,7 +251,7 @@ impl Scenario {
             || self.sensors != Sensors::default()
             || self.lqr.design != Design::Continuous
             || self.lqr.measurement != Measurement::FullState
-            || self.vehicle.max_travel != 0.1
+            || self.max_travel != 0.1
     }
 
     /// Whether the controllers run sampled: a sample time, a delay or a force limit (a limit makes the
@@ -169,7 +278,7 @@ impl Scenario {
 
     /// Checks the hardware keys (called by [`Scenario::validate`] after `dt` and `duration`).
     pub(super) fn validate_hardware(&self) -> Result<()> {
-        let mt = self.vehicle.max_travel;
+        let mt = self.max_travel;
         if !mt.is_finite() {
             return Err(not_finite("vehicle.max_travel", mt));
         }

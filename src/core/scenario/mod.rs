@@ -29,8 +29,6 @@ pub struct Vehicle {
     pub tyre_stiffness: f64,
     /// bus, N·s/m.
     pub tyre_damping: f64,
-    /// The stroke: |x1| beyond it is "beyond the stroke" (a figure and a flag; the model stays linear), m.
-    pub max_travel: f64,
 }
 
 impl Default for Vehicle {
@@ -42,7 +40,6 @@ impl Default for Vehicle {
             suspension_damping: 1_544.0,
             tyre_stiffness: 100_000.0,
             tyre_damping: 0.0,
-            max_travel: 0.1,
         }
     }
 }
@@ -335,8 +332,11 @@ impl Default for Noise {
 }
 
 /// A complete experiment: vehicle, controllers, road and simulation window.
+///
+/// Read and written through [`hardware::ScenarioRepr`], which is this struct with the stroke inside the
+/// `vehicle` object (`vehicle.max_travel`), so that [`Vehicle`] stays the six parameters of Table 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(from = "hardware::ScenarioRepr", into = "hardware::ScenarioRepr")]
 pub struct Scenario {
     /// Schema version ([`CONFIG_VERSION`]).
     pub version: u32,
@@ -360,6 +360,9 @@ pub struct Scenario {
     pub actuator: Actuator,
     /// The sensors' noise, for `lqr.measurement = "sensors"`.
     pub sensors: Sensors,
+    /// The stroke, m (config key `vehicle.max_travel`): |x1| beyond it is "beyond the stroke" (a
+    /// figure and a flag; the model stays linear).
+    pub max_travel: f64,
 }
 
 impl Default for Scenario {
@@ -378,11 +381,12 @@ impl Default for Scenario {
             controller: Controller::default(),
             actuator: Actuator::default(),
             sensors: Sensors::default(),
+            max_travel: 0.1,
         }
     }
 }
 
-mod hardware;
+pub mod hardware;
 mod preset;
 mod validate;
 

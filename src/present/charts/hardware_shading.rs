@@ -27,7 +27,7 @@ pub(super) fn shade<DB: DrawingBackend>(
         let Some(h) = &s.hardware else { continue };
         for sp in &h.spans {
             let (from, to) = (sp.from.max(x.lo), sp.to.min(x.hi));
-            if !(to > from) {
+            if to.is_nan() || from.is_nan() || to <= from {
                 continue;
             }
             let (top, bottom) = match sp.flag {
