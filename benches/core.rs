@@ -5,7 +5,8 @@
 //! and zeros, and one
 //! warmed-up [`Engine::update`] per slider group, as the page does it; then the random-road work: an
 //! LQR design with its stationary figures (state and output weighting; budget 20 µs), the trade-off
-//! grid (24 × 24), a pole locus (80 values) and `tune-pid` on the paper's case (budget 1 s). Sample
+//! grid (24 × 24), a pole locus (80 values) and `tune-pid` on the paper's case (budget 1 s); and the
+//! hardware mode's sampled simulations and updates against the continuous ones (budget 2×). Sample
 //! sizes and measurement times are small so that the whole run takes a few minutes on a loaded 2-core
 //! machine.
 
@@ -266,6 +267,61 @@ fn bench_tune(c: &mut Criterion) {
     g.finish();
 }
 
+/// The hardware mode (issue 12): one 5 s simulation at 1 ms of each active suspension, continuous
+/// (the paper's) against sampled at 1 ms with the Realistic hardware preset (delay, ±2.5 kN, 10 Hz lag,
+/// LQG) and against a limit alone (sampled at dt); and a warmed-up `Engine::update` of a PID gain move
+/// on each of these bases. Budget: the sampled or saturated update at most 2× the continuous one.
+fn bench_hardware(c: &mut Criterion) {
+    use sprung::core::hardware;
+    let realistic = sprung::Preset::RealisticHardware.scenario();
+    let mut limited = Scenario::default();
+    limited.actuator.max_force = Some(2500.0);
+    let base = Scenario::default();
+    let zr = road::samples(&base);
+    let mut g = c.benchmark_group("hardware_simulate");
+    g.throughput(Throughput::Elements(zr.len() as u64));
+    for (w, cl) in loops(&base) {
+        if w == Suspension::Passive {
+            continue;
+        }
+        let d = Discrete::new(&cl, base.dt).expect("discretise");
+        g.bench_function(format!("continuous/{}", w.key()), |b| {
+            b.iter(|| d.run(black_box(&zr)))
+        });
+        for (name, s) in [("realistic", &realistic), ("limit", &limited)] {
+            let design = lqr::design(&s.vehicle, &s.lqr).expect("design");
+            let gains = hardware::gains(s, &design).expect("gains");
+            let h = hardware::build(s, w, &gains).expect("build");
+            let sm = h.sampled.expect("a sampled loop");
+            g.bench_function(format!("{name}/{}", w.key()), |b| {
+                b.iter(|| sm.run(black_box(&zr)))
+            });
+        }
+    }
+    g.finish();
+    let mut g = c.benchmark_group("hardware_update");
+    g.measurement_time(Duration::from_secs(3));
+    for (name, s) in [
+        ("continuous", &base),
+        ("realistic", &realistic),
+        ("limit", &limited),
+    ] {
+        let mut moved = s.clone();
+        moved.pid.body.kp *= 1.1;
+        let mut engine = Engine::default();
+        engine.update(s).expect("valid");
+        let pair = [s.clone(), moved];
+        let mut k = 0usize;
+        g.bench_function(format!("pid_gain/{name}"), |b| {
+            b.iter(|| {
+                k += 1;
+                engine.update(black_box(&pair[k % 2])).map(|a| a.t.len())
+            })
+        });
+    }
+    g.finish();
+}
+
 fn config() -> Criterion {
     Criterion::default()
         .sample_size(20)
@@ -277,6 +333,6 @@ criterion_group! {
     name = benches;
     config = config();
     targets = bench_lqr, bench_discretise, bench_simulate, bench_metrics, bench_comfort, bench_poles, bench_engine,
-        bench_random_road, bench_tradeoff, bench_locus, bench_tune
+        bench_random_road, bench_tradeoff, bench_locus, bench_tune, bench_hardware
 }
 criterion_main!(benches);

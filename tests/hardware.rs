@@ -477,3 +477,70 @@ fn the_realistic_hardware_preset_is_what_the_issue_asks_for() {
     );
     assert_ne!(a.get(Suspension::Lqr).trace, n.get(Suspension::Lqr).trace);
 }
+
+#[test]
+fn a_sampled_loop_has_the_poles_it_runs_with() {
+    use sprung::core::poles::Stability;
+    // Sampled fast, the LQR's poles are the continuous ones, to O(Ts): z = e^(sT) maps back exactly.
+    let mut s = Scenario::default();
+    s.dt = 1e-4;
+    s.controller.sample_time = 1e-4;
+    let a = Analysis::run(&s).unwrap();
+    let got: Vec<Complex<f64>> = a
+        .get(Suspension::Lqr)
+        .pole_zero
+        .poles
+        .iter()
+        .map(|p| Complex::new(p.re, p.im))
+        .collect();
+    assert_eq!(got.len(), 4, "{got:?}");
+    for w in &a.lqr.closed_loop_poles {
+        let target = Complex::new(w[0], w[1]);
+        let near = got
+            .iter()
+            .map(|g| (g - target).norm())
+            .fold(f64::INFINITY, f64::min);
+        // The hold delays the command by Ts/2 on average: a shift of about |s|²·Ts/2.
+        assert!(
+            near <= 2.0 * target.norm_sqr() * s.dt,
+            "{target}: {near} in {got:?}"
+        );
+    }
+    assert_eq!(
+        a.get(Suspension::Lqr).pole_zero.stability,
+        Stability::Stable
+    );
+    // Sampled too slowly, the same gain is unstable (|z| > 1): the badge says so, the random-road
+    // figures are refused, and the response grows.
+    s.dt = 1e-3;
+    s.controller.sample_time = 0.05;
+    let a = Analysis::run(&s).unwrap();
+    let r = a.get(Suspension::Lqr);
+    assert_eq!(r.pole_zero.stability, Stability::Unstable);
+    assert!(r.random_road.is_err());
+    let y = r.trace.get(Output::Travel);
+    let (early, late) = y.split_at(y.len() / 2);
+    assert!(
+        max_abs(late) > 10.0 * max_abs(early),
+        "{} {}",
+        max_abs(early),
+        max_abs(late)
+    );
+    // With a one-sample delay the loop has one more state.
+    let mut d = Scenario::default();
+    d.controller.sample_time = 0.001;
+    let n0 = Analysis::run(&d)
+        .unwrap()
+        .get(Suspension::Lqr)
+        .pole_zero
+        .poles
+        .len();
+    d.controller.delay = true;
+    let n1 = Analysis::run(&d)
+        .unwrap()
+        .get(Suspension::Lqr)
+        .pole_zero
+        .poles
+        .len();
+    assert!(n1 >= n0, "{n0} {n1}");
+}

@@ -1112,14 +1112,13 @@ async fn the_realistic_hardware_preset_changes_the_figures_and_the_link_carries_
             assert_eq!(shown, v, "{sel}");
         }
     }
-    // The link carries it: it decodes to the preset's scenario, and the address shows it.
+    // The link carries it: it decodes to the preset's scenario (this app does not write the address;
+    // `tests/web_share.rs` checks that the address is the permalink).
     let link = app.permalink();
     assert!(link.contains("preset=realistic_hardware"), "{link}");
     let decoded = sprung::present::permalink::decode(&link);
     assert!(decoded.errors.is_empty(), "{:?}", decoded.errors);
     assert_eq!(decoded.scenario, want);
-    let hash = web_sys::window().unwrap().location().hash().unwrap();
-    assert_eq!(hash.trim_start_matches('#'), link);
     // A hardware key moved from the preset travels in the link too.
     type_into(&root, "actuator.max_force", "1500");
     frames(2).await;

@@ -142,6 +142,24 @@ type BoundSlot = (
     std::result::Result<f64, Error>,
 );
 
+/// A sampled loop that does not settle has no stationary figures either (its continuous counterpart's
+/// would describe another loop): the error that says so, or `None` for a stable one.
+fn not_settling(which: Suspension, pz: &PoleZero) -> Option<Error> {
+    if pz.stability == poles::Stability::Stable {
+        return None;
+    }
+    let worst = pz
+        .poles
+        .iter()
+        .max_by(|a, b| a.re.total_cmp(&b.re))
+        .map_or((0.0, 0.0), |p| (p.re, p.im.abs()));
+    Some(Error::NotStable {
+        what: format!("{} (sampled)", which.key()),
+        re: worst.0,
+        im: worst.1,
+    })
+}
+
 /// What the hardware gains depend on: the design vehicle, the weights, the sample time, the road's
 /// class and speed (the Kalman filter's process noise) and the sensors.
 type GainsKey = (Vehicle, LqrConfig, f64, Road, Sensors);
@@ -271,6 +289,11 @@ impl Engine {
                     if slot.random_road.0 != road_model || slot.random_road.1 != cost {
                         slot.random_road =
                             figures(&slot.closed_loop, which, slot.sensor_noise.as_ref());
+                        if slot.sampled.is_some() {
+                            if let Some(e) = not_settling(which, &slot.pole_zero) {
+                                slot.random_road.2 = Err(e);
+                            }
+                        }
                     }
                     slots.push(slot);
                 }
@@ -283,9 +306,17 @@ impl Engine {
                         _ => (closed_loop::build(s, which, &lqr.k), None, None),
                     };
                     let discrete = Discrete::new(&cl, s.dt)?;
-                    let pole_zero = poles::analyse(&cl)?;
+                    let pole_zero = match &sampled {
+                        Some(sm) => hardware::sampled_pole_zero(&cl, sm)?,
+                        None => poles::analyse(&cl)?,
+                    };
                     rec.discretised[which.index()] = true;
-                    let random_road = figures(&cl, which, sensor_noise.as_ref());
+                    let mut random_road = figures(&cl, which, sensor_noise.as_ref());
+                    if sampled.is_some() {
+                        if let Some(e) = not_settling(which, &pole_zero) {
+                            random_road.2 = Err(e);
+                        }
+                    }
                     slots.push(LoopSlot {
                         key,
                         closed_loop: cl,

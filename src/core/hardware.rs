@@ -21,13 +21,14 @@ use crate::core::digital::{self, Law};
 use crate::core::estimator::{self, Kalman};
 use crate::core::lqr::{self, pairs, LqrDesign};
 use crate::core::plant::Plant;
+use crate::core::poles::{self, Pole, PoleZero, Stability};
 use crate::core::sampled::{Limits, Sampled};
 use crate::core::scenario::{Design, Measurement, Scenario, Weighting};
 use crate::core::Suspension;
 use crate::error::Result;
 use crate::numeric::dare::{dare, dare_cross};
 use crate::numeric::discretise::discretise;
-use crate::numeric::eigen::eigenvalues;
+use crate::numeric::eigen::{damping, eigenvalues};
 
 /// The LQR designed by the DARE at the sample time.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -189,4 +190,38 @@ pub fn regulator_poles(s: &Scenario, k: &[f64; 4]) -> Result<Vec<[f64; 2]>> {
     let b = DVector::from_column_slice(plant.b_force.as_slice());
     let kr = nalgebra::RowDVector::from_row_slice(k);
     Ok(pairs(&eigenvalues(&(&a - &b * &kr))?))
+}
+
+/// The pole-zero data of a sampled loop: the zeros of its continuous closed loop `cl`, and the poles
+/// and stability of the sampled loop as it runs ([`Sampled::discrete_poles`]: stable when every
+/// |z| < 1 − 1e-9, unstable when one is beyond 1 + 1e-9).
+pub fn sampled_pole_zero(cl: &ClosedLoop, sampled: &Sampled) -> Result<PoleZero> {
+    let mut pz = poles::analyse(cl)?;
+    let (s, radius) = sampled.discrete_poles()?;
+    pz.poles = s
+        .iter()
+        .map(|p| {
+            let (z, w) = damping(*p);
+            Pole {
+                re: p.re,
+                im: p.im,
+                damping_ratio: z,
+                natural_frequency: w,
+            }
+        })
+        .collect();
+    pz.stability = if radius > 1.0 + 1e-9 {
+        Stability::Unstable
+    } else if radius >= 1.0 - 1e-9 {
+        Stability::Marginal
+    } else {
+        Stability::Stable
+    };
+    pz.least_damped = pz
+        .poles
+        .iter()
+        .filter(|p| p.natural_frequency > 1e-9)
+        .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
+        .copied();
+    Ok(pz)
 }

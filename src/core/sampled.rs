@@ -206,6 +206,82 @@ impl Sampled {
         })
     }
 
+    /// The poles of the loop as it runs, unclipped: the eigenvalues z of its transition over one
+    /// controller period T (plant and actuator over T, the law, the held command and, with the delay,
+    /// the pending one), as s = ln(z)/T, and the spectral radius max |z|. A z at 0 (a state the next
+    /// sample forgets, such as the pending command of a delay with no dynamics) has no s and is left
+    /// out of the poles, not of the radius, and so is any |z| below 1e-10 (rounding of such a zero, or
+    /// a mode that decays by 1e10 within one sample, s < −23/T).
+    pub fn discrete_poles(&self) -> Result<(Vec<nalgebra::Complex<f64>>, f64)> {
+        let nx = self.np - 1;
+        let nc = self.law.order();
+        let m = self.steps_per_sample;
+        // Plant over T: Φ_T = Φ^M, Γ_T = Σ Φ^j Γ_u (the road state does not feed the plant).
+        let phi = DMatrix::from_fn(nx, nx, |i, j| self.phi[i * self.np + j]);
+        let gu = nalgebra::DVector::from_fn(nx, |i, _| self.gamma_u[i]);
+        let mut phi_t = DMatrix::<f64>::identity(nx, nx);
+        let mut gamma_t = nalgebra::DVector::<f64>::zeros(nx);
+        for _ in 0..m {
+            gamma_t = &phi * &gamma_t + &gu;
+            phi_t = &phi * &phi_t;
+        }
+        // w = [X (nx), ξ (nc), h (held), p (pending, with the delay)].
+        let delay = usize::from(self.delay);
+        let n = nx + nc + 1 + delay;
+        let (ih, ip) = (nx + nc, nx + nc + 1);
+        // The measurement m over w, and u_raw = c·ξ + d·m over w.
+        let mut mrows = DMatrix::<f64>::zeros(M, n);
+        for j in 0..4 {
+            mrows[(j, j)] = 1.0;
+        }
+        mrows[(M_FORCE, if self.lag { 4 } else { ih })] = 1.0;
+        let mut raw = nalgebra::RowDVector::<f64>::zeros(n);
+        for (j, d) in self.law.d.iter().enumerate() {
+            raw += mrows.row(j) * *d;
+        }
+        for i in 0..nc {
+            raw[nx + i] += self.law.c[i];
+        }
+        let applied = if self.delay {
+            let mut r = nalgebra::RowDVector::<f64>::zeros(n);
+            r[ip] = 1.0;
+            r
+        } else {
+            raw.clone()
+        };
+        let mut l = DMatrix::<f64>::zeros(n, n);
+        // X⁺ = Φ_T X + Γ_T·applied.
+        for i in 0..nx {
+            for j in 0..nx {
+                l[(i, j)] = phi_t[(i, j)];
+            }
+            let row = l.row(i) + &applied * gamma_t[i];
+            l.set_row(i, &row);
+        }
+        // ξ⁺ = A ξ + B m + e·applied.
+        let bm = &self.law.b * &mrows;
+        for i in 0..nc {
+            let mut row = bm.row(i) + &applied * self.law.e[i];
+            for j in 0..nc {
+                row[nx + j] += self.law.a[(i, j)];
+            }
+            l.set_row(nx + i, &row);
+        }
+        l.set_row(ih, &applied);
+        if self.delay {
+            l.set_row(ip, &raw);
+        }
+        let z = crate::numeric::eigen::eigenvalues(&l)?;
+        let radius = z.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let t = m as f64 * self.dt;
+        let s = z
+            .iter()
+            .filter(|z| z.norm() > 1e-10)
+            .map(|z| z.ln() / t)
+            .collect();
+        Ok((s, radius))
+    }
+
     /// Simulates from rest over the road samples `zr` (one per time sample).
     pub fn run(&self, zr: &[f64]) -> (Trace, HardwareFigures) {
         let len = zr.len();
