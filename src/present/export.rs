@@ -189,9 +189,16 @@ pub struct PolesReport {
 pub fn poles_report(s: &Scenario) -> Result<PolesReport> {
     s.validate()?;
     let design = lqr::design(&s.vehicle, &s.lqr)?;
+    // The hardware mode's loops (sampled, lagging, estimating) are the analysis's own.
+    let analysis = match s.hardware_loops() {
+        true => Some(Analysis::run(s)?),
+        false => None,
+    };
     let entry = |which: Suspension| -> Result<PolesEntry> {
-        let cl = closed_loop::build(s, which, &design.k);
-        let pz = poles::analyse(&cl)?;
+        let pz = match &analysis {
+            Some(a) => a.get(which).pole_zero.clone(),
+            None => poles::analyse(&closed_loop::build(s, which, &design.k))?,
+        };
         let zeros =
             |o: Output| -> Vec<[f64; 2]> { pz.zeros_of(o).iter().map(|z| [z.re, z.im]).collect() };
         let cancels =
@@ -302,7 +309,15 @@ pub struct RmsReport {
 pub fn rms_report(s: &Scenario) -> Result<RmsReport> {
     s.validate()?;
     let design = lqr::design(&s.vehicle, &s.lqr)?;
-    let [p, q, l] = random_road::assess(s, &design).map(|r| match r {
+    let figures = match s.hardware_loops() {
+        // The hardware mode's loops, with the sensor noise: the analysis's own figures.
+        true => {
+            let a = Analysis::run(s)?;
+            Suspension::ALL.map(|w| a.get(w).random_road.clone())
+        }
+        false => random_road::assess(s, &design),
+    };
+    let [p, q, l] = figures.map(|r| match r {
         Ok(f) => RmsEntry::Figures(f),
         Err(e) => RmsEntry::Error {
             error: e.to_string(),
