@@ -142,6 +142,10 @@ fn check_analysis(s: &Scenario, a: &Analysis, input: &str) -> Result<(), Finding
 fn shortened(s: &Scenario) -> Option<Scenario> {
     let mut t = s.clone();
     t.dt = s.duration / SHORT_STEPS as f64;
+    // A sampled controller keeps a sample time that is a whole multiple of the new step (issue 12).
+    if s.controller.sample_time > 0.0 {
+        t.controller.sample_time = (s.controller.sample_time / t.dt).floor().max(1.0) * t.dt;
+    }
     (t.validate().is_ok() && t.steps() <= MAX_CASE_STEPS).then_some(t)
 }
 

@@ -134,6 +134,12 @@ fn out_of_range_hardware_values_are_named() {
         assert_rejected(path, "-1e-6", "");
         assert_rejected(path, "1e200", "");
     }
+    // The Kalman filter's process noise is the road at its speed: a step road at 0 km/h has none.
+    assert_rejected(
+        "road.speed_kmh",
+        "0",
+        r#"{"lqr": {"measurement": "sensors"}, "road": {"kind": "step"}}"#,
+    );
     // Zero noise with full-state feedback is no error (the sensors are not used).
     let r = sprung(
         &["metrics"],

@@ -305,7 +305,18 @@ impl Engine {
                         }
                         _ => (closed_loop::build(s, which, &lqr.k), None, None),
                     };
-                    let discrete = Discrete::new(&cl, s.dt)?;
+                    // A sampled loop is simulated by its own; its continuous counterpart is not
+                    // (it may be far from the loop that runs, unstable beyond f64 within a step).
+                    let discrete = match &sampled {
+                        Some(_) => Discrete {
+                            n: 0,
+                            phi: Vec::new(),
+                            gamma: Vec::new(),
+                            c: Vec::new(),
+                            dt: s.dt,
+                        },
+                        None => Discrete::new(&cl, s.dt)?,
+                    };
                     let pole_zero = match &sampled {
                         Some(sm) => hardware::sampled_pole_zero(&cl, sm)?,
                         None => poles::analyse(&cl)?,

@@ -66,12 +66,12 @@ pub fn data(
     (a, &g * g.transpose() * w, c, v)
 }
 
-/// Designs the filter for the design vehicle `vehicle` on `road` with `sensors`. A failure names
-/// `lqr.measurement`.
+/// Designs the filter for the design vehicle `vehicle` on `road` with `sensors`. A failure of the dual
+/// CARE is a numerical error whose message names `lqr.measurement`.
 pub fn design(vehicle: &Vehicle, road: &Road, sensors: &Sensors) -> Result<Kalman> {
-    let named = |e: Error| Error::Parse {
-        field: "lqr.measurement".into(),
-        message: format!("the Kalman filter of the sensors has no solution: {e}"),
+    let named = |e: Error| Error::Numerical {
+        what: "lqr.measurement = \"sensors\": the Kalman filter".into(),
+        reason: e.to_string(),
     };
     for (key, v) in [
         ("sensors.body_accel_noise", sensors.body_accel_noise),

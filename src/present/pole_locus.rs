@@ -32,7 +32,7 @@ pub const CACHE_SIZE: usize = 6;
 
 /// Whether the slider of `path` draws a locus while it is dragged or has focus: the Q and R weights,
 /// the output limits, the PID gains (Kp, Ki, Kd) and the vehicle parameters (with the plant's mass
-/// error).
+/// error), not the stroke (a flag's threshold, which moves no pole).
 pub fn has_locus(path: &str) -> bool {
     let slider = controls::slider_range(path).is_some();
     let pid_gain = path.starts_with("pid.")
@@ -41,7 +41,7 @@ pub fn has_locus(path: &str) -> bool {
         || path == "lqr.r"
         || path.starts_with("lqr.limits.")
         || pid_gain
-        || path.starts_with("vehicle.")
+        || (path.starts_with("vehicle.") && path != "vehicle.max_travel")
         || path == "sprung_mass_error";
     slider && which
 }

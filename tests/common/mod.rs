@@ -195,9 +195,24 @@ pub fn no_result(s: &sprung::Scenario) -> Option<NoResult> {
     if free_travel || undamped {
         return Some(NoResult::NoLqr);
     }
-    let k = sprung::core::lqr::design(&s.vehicle, &s.lqr).ok()?.k;
+    let design = sprung::core::lqr::design(&s.vehicle, &s.lqr).ok()?;
+    let k = design.k;
+    // The hardware mode's continuous loops (lag, estimator) are the ones discretised when they are not
+    // sampled; a sampled loop is simulated by its own, from the open-loop plant (issue 12).
+    let gains = s
+        .hardware_loops()
+        .then(|| sprung::core::hardware::gains(s, &design).ok())
+        .flatten();
     let beyond = sprung::Suspension::ALL.iter().any(|&which| {
-        let cl = sprung::core::closed_loop::build(s, which, &k);
+        let cl = match &gains {
+            Some(g) if which != sprung::Suspension::Passive => {
+                match sprung::core::hardware::build(s, which, g) {
+                    Ok(h) if h.sampled.is_none() => h.closed_loop,
+                    _ => return false,
+                }
+            }
+            _ => sprung::core::closed_loop::build(s, which, &k),
+        };
         sprung::numeric::eigen::eigenvalues(&cl.a)
             .is_ok_and(|poles| poles.iter().any(|p| p.re * s.dt > 1e300f64.ln()))
     });

@@ -226,7 +226,37 @@ pub fn valid_scenario(r: &mut Rng) -> Scenario {
             },
         });
     }
+    if r.chance(0.3) {
+        hardware(r, &mut s, steps);
+    }
     s
+}
+
+/// The hardware keys (issue 12) inside their valid ranges: a sample time a whole multiple of dt, a
+/// delay, a force limit, a lag, a stroke, the LQR's discrete design and its sensors.
+fn hardware(r: &mut Rng, s: &mut Scenario, steps: usize) {
+    use sprung::core::scenario::{Design, Measurement};
+    if r.chance(0.6) {
+        s.controller.sample_time = s.dt * (1 + r.below(steps.min(20))) as f64;
+    }
+    s.controller.delay = r.chance(0.3);
+    if r.chance(0.5) {
+        s.actuator.max_force = Some(r.log_uniform(1.0, 1e6));
+    }
+    if r.chance(0.5) {
+        s.actuator.time_constant = r.log_uniform(1e-6, 10.0);
+    }
+    s.max_travel = r.log_uniform(1e-3, 10.0);
+    if s.controller.sample_time > 0.0 && r.chance(0.3) {
+        s.lqr.design = Design::Discrete;
+    }
+    // Sensors need a suspension spring (without one the free travel has no Kalman filter) and a road
+    // speed; their noise over the page's ranges.
+    if s.vehicle.suspension_stiffness > 0.0 && r.chance(0.4) {
+        s.lqr.measurement = Measurement::Sensors;
+        s.sensors.body_accel_noise = r.log_uniform(1e-10, 1e-2);
+        s.sensors.travel_noise = r.log_uniform(1e-16, 1e-8);
+    }
 }
 
 pub fn hostile_config(r: &mut Rng, paths: &[String]) -> String {

@@ -345,6 +345,28 @@ impl Scenario {
             });
         }
         let sensors_on = self.lqr.measurement == Measurement::Sensors;
+        if sensors_on && self.vehicle.suspension_stiffness == 0.0 {
+            // The free travel (a pole at 0) is not excited by the road, the filter's only process
+            // noise: the dual Riccati equation has no stabilising solution.
+            return Err(Error::Parse {
+                field: "lqr.measurement".into(),
+                message: "\"sensors\" needs a suspension spring (vehicle.suspension_stiffness > 0): \
+                          without one the travel is a free integrator that the road does not excite, \
+                          and the Kalman filter has no stabilising solution"
+                    .into(),
+            });
+        }
+        let speed = self.road.speed_kmh;
+        if sensors_on && !(speed.is_finite() && speed > 0.0) {
+            // The Kalman filter's process noise is the road at this speed (its intensity ∝ speed).
+            return Err(Error::OutOfRange {
+                field: "road.speed_kmh".into(),
+                value: speed,
+                range: "greater than 0 with lqr.measurement = \"sensors\" (the Kalman filter's process \
+                        noise is the road velocity at that speed)"
+                    .into(),
+            });
+        }
         for (key, v) in [
             ("sensors.body_accel_noise", self.sensors.body_accel_noise),
             ("sensors.travel_noise", self.sensors.travel_noise),
