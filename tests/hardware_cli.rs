@@ -140,6 +140,12 @@ fn out_of_range_hardware_values_are_named() {
         "0",
         r#"{"lqr": {"measurement": "sensors"}, "road": {"kind": "step"}}"#,
     );
+    // Without a suspension spring the free travel has no Kalman filter.
+    assert_rejected(
+        "lqr.measurement",
+        "\"sensors\"",
+        r#"{"vehicle": {"suspension_stiffness": 0}}"#,
+    );
     // Zero noise with full-state feedback is no error (the sensors are not used).
     let r = sprung(
         &["metrics"],

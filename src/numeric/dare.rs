@@ -163,11 +163,10 @@ pub fn dare_cross(
     let q_t = sym(&(q - n * &r_inv_nt));
     // Q̃ positive semi-definite, to the rounding of its largest entry.
     let q_scale = norm1(&q_t).max(f64::MIN_POSITIVE);
-    let q_min = q_t
-        .clone()
-        .symmetric_eigenvalues()
+    // (Its eigenvalues are real; the crate's general eigensolver keeps the wasm free of a second one.)
+    let q_min = eigenvalues(&q_t)?
         .iter()
-        .cloned()
+        .map(|z| z.re)
         .fold(f64::INFINITY, f64::min);
     if q_min < -1e-12 * q_scale {
         return Err(numerical(&format!(
