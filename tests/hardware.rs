@@ -482,8 +482,10 @@ fn the_realistic_hardware_preset_is_what_the_issue_asks_for() {
 fn a_sampled_loop_has_the_poles_it_runs_with() {
     use sprung::core::poles::Stability;
     // Sampled fast, the LQR's poles are the continuous ones, to O(Ts): z = e^(sT) maps back exactly.
-    let mut s = Scenario::default();
-    s.dt = 1e-4;
+    let mut s = Scenario {
+        dt: 1e-4,
+        ..Scenario::default()
+    };
     s.controller.sample_time = 1e-4;
     let a = Analysis::run(&s).unwrap();
     let got: Vec<Complex<f64>> = a
