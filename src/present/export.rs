@@ -111,6 +111,10 @@ pub struct MetricsSuspension {
     pub body_accel: MetricsEntry,
     pub body_disp: MetricsEntry,
     pub comfort: crate::core::comfort::Comfort,
+    /// Seconds at the force limit, beyond the stroke and off the road; only in the hardware mode
+    /// ([`crate::core::scenario::Scenario::hardware_on`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hardware: Option<crate::core::sampled::HardwareFigures>,
 }
 
 /// `sprung metrics`: the page's figures table for every suspension.
@@ -137,6 +141,7 @@ pub fn metrics_report(a: &Analysis) -> MetricsReport {
         body_accel: entry(s, Output::BodyAccel),
         body_disp: entry(s, Output::BodyDisp),
         comfort: a.get(s).comfort,
+        hardware: a.get(s).hardware.clone(),
     };
     MetricsReport {
         passive: block(Suspension::Passive),
@@ -184,9 +189,16 @@ pub struct PolesReport {
 pub fn poles_report(s: &Scenario) -> Result<PolesReport> {
     s.validate()?;
     let design = lqr::design(&s.vehicle, &s.lqr)?;
+    // The hardware mode's loops (sampled, lagging, estimating) are the analysis's own.
+    let analysis = match s.hardware_loops() {
+        true => Some(Analysis::run(s)?),
+        false => None,
+    };
     let entry = |which: Suspension| -> Result<PolesEntry> {
-        let cl = closed_loop::build(s, which, &design.k);
-        let pz = poles::analyse(&cl)?;
+        let pz = match &analysis {
+            Some(a) => a.get(which).pole_zero.clone(),
+            None => poles::analyse(&closed_loop::build(s, which, &design.k))?,
+        };
         let zeros =
             |o: Output| -> Vec<[f64; 2]> { pz.zeros_of(o).iter().map(|z| [z.re, z.im]).collect() };
         let cancels =
@@ -297,7 +309,15 @@ pub struct RmsReport {
 pub fn rms_report(s: &Scenario) -> Result<RmsReport> {
     s.validate()?;
     let design = lqr::design(&s.vehicle, &s.lqr)?;
-    let [p, q, l] = random_road::assess(s, &design).map(|r| match r {
+    let figures = match s.hardware_loops() {
+        // The hardware mode's loops, with the sensor noise: the analysis's own figures.
+        true => {
+            let a = Analysis::run(s)?;
+            Suspension::ALL.map(|w| a.get(w).random_road.clone())
+        }
+        false => random_road::assess(s, &design),
+    };
+    let [p, q, l] = figures.map(|r| match r {
         Ok(f) => RmsEntry::Figures(f),
         Err(e) => RmsEntry::Error {
             error: e.to_string(),

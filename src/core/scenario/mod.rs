@@ -150,6 +150,10 @@ pub struct LqrConfig {
     pub r: f64,
     /// The largest accepted values, for `weighting = "output"`.
     pub limits: Limits,
+    /// `continuous` (CARE, the paper's) or `discrete` (DARE at `controller.sample_time`).
+    pub design: Design,
+    /// `full_state` (the paper's) or `sensors` (LQG: a Kalman filter on two sensors).
+    pub measurement: Measurement,
 }
 
 impl Default for LqrConfig {
@@ -159,6 +163,8 @@ impl Default for LqrConfig {
             q: vec![1e10, 1e8, 1.0, 1.0],
             r: 1.0,
             limits: Limits::default(),
+            design: Design::Continuous,
+            measurement: Measurement::FullState,
         }
     }
 }
@@ -326,8 +332,11 @@ impl Default for Noise {
 }
 
 /// A complete experiment: vehicle, controllers, road and simulation window.
+///
+/// Read and written through [`hardware::ScenarioRepr`], which is this struct with the stroke inside the
+/// `vehicle` object (`vehicle.max_travel`), so that [`Vehicle`] stays the six parameters of Table 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(from = "hardware::ScenarioRepr", into = "hardware::ScenarioRepr")]
 pub struct Scenario {
     /// Schema version ([`CONFIG_VERSION`]).
     pub version: u32,
@@ -345,6 +354,15 @@ pub struct Scenario {
     pub dt: f64,
     /// Settling band as a fraction of the response's scale (0.02 = 2 %).
     pub settling_band: f64,
+    /// The digital controller (issue 12; the default is the continuous one).
+    pub controller: Controller,
+    /// The actuator's limit and lag (the default is ideal).
+    pub actuator: Actuator,
+    /// The sensors' noise, for `lqr.measurement = "sensors"`.
+    pub sensors: Sensors,
+    /// The stroke, m (config key `vehicle.max_travel`): |x1| beyond it is "beyond the stroke" (a
+    /// figure and a flag; the model stays linear).
+    pub max_travel: f64,
 }
 
 impl Default for Scenario {
@@ -360,13 +378,21 @@ impl Default for Scenario {
             duration: 5.0,
             dt: 0.001,
             settling_band: 0.02,
+            controller: Controller::default(),
+            actuator: Actuator::default(),
+            sensors: Sensors::default(),
+            max_travel: 0.1,
         }
     }
 }
 
+pub mod hardware;
 mod preset;
 mod validate;
 
+pub use hardware::{
+    Actuator, Controller, Design, Measurement, Sensors, ACCEL_DENSITY, TRAVEL_DENSITY,
+};
 pub use preset::Preset;
 
 #[cfg(test)]
