@@ -3,6 +3,7 @@
 //! report and the charts. No web types: the page
 //! (`web`) and the CLI sit on top.
 
+pub mod benchmarks;
 pub mod chart_ids;
 pub mod charts;
 pub mod controls;

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Noise, Scenario};
+use super::{Noise, Road, RoadKind, Scenario, Vehicle};
 
 /// The paper's three scenarios.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -17,6 +17,15 @@ pub enum Preset {
     /// Not the paper's: its vehicle, Q and R, with the PID tuned for the LQR's own cost on the random
     /// road (class C at 72 km/h) by `sprung tune-pid` (gains rounded to 4 digits).
     PidTuned,
+    /// Not the paper's: the bus suspension of the Control Tutorials for MATLAB and Simulink (CTMS,
+    /// "Suspension: System Modeling"): m1 = 2500 kg, m2 = 320 kg, k1 = 80 kN/m, b1 = 350 N·s/m,
+    /// k2 = 500 kN/m, b2 = 15020 N·s/m, over the tutorial's 10 cm road step (here at t = 1 s, 10 s
+    /// after it simulated). Controllers as the paper's.
+    CtmsBus,
+    /// Not the paper's: the quarter car of MathWorks' "Robust Control of an Active Suspension" example:
+    /// 300 kg, 60 kg, 16 kN/m, 1000 N·s/m, 190 kN/m, no tyre damping, over the paper's bump.
+    /// Controllers as the paper's.
+    MathworksQuarterCar,
 }
 
 impl Preset {
@@ -28,12 +37,17 @@ impl Preset {
     ];
 
     /// Every preset, the paper's first (the page's preset buttons).
-    pub const ALL: [Preset; 4] = [
+    pub const ALL: [Preset; 6] = [
         Preset::Nominal,
         Preset::SprungMassPlus20,
         Preset::WhiteNoise,
         Preset::PidTuned,
+        Preset::CtmsBus,
+        Preset::MathworksQuarterCar,
     ];
+
+    /// The textbook benchmarks, shown with their published values (`present::benchmarks`).
+    pub const BENCHMARKS: [Preset; 2] = [Preset::CtmsBus, Preset::MathworksQuarterCar];
 
     /// The key used in `paper_tables.json`, the CLI and the page.
     pub fn key(self) -> &'static str {
@@ -42,6 +56,8 @@ impl Preset {
             Preset::SprungMassPlus20 => "sprung_mass_plus_20",
             Preset::WhiteNoise => "white_noise",
             Preset::PidTuned => "pid_tuned",
+            Preset::CtmsBus => "ctms_bus",
+            Preset::MathworksQuarterCar => "mathworks_quarter_car",
         }
     }
 
@@ -52,6 +68,8 @@ impl Preset {
             Preset::SprungMassPlus20 => "Paper — sprung mass +20 %",
             Preset::WhiteNoise => "Paper — white noise",
             Preset::PidTuned => "PID — tuned",
+            Preset::CtmsBus => "CTMS bus",
+            Preset::MathworksQuarterCar => "MathWorks quarter car",
         }
     }
 
@@ -80,6 +98,34 @@ impl Preset {
                 (s.pid.travel.kp, s.pid.travel.ki, s.pid.travel.kd) = (8865.0, 0.0, 0.0);
                 s
             }
+            Preset::CtmsBus => Scenario {
+                vehicle: Vehicle {
+                    sprung_mass: 2500.0,
+                    unsprung_mass: 320.0,
+                    suspension_stiffness: 80_000.0,
+                    suspension_damping: 350.0,
+                    tyre_stiffness: 500_000.0,
+                    tyre_damping: 15_020.0,
+                },
+                road: Road {
+                    kind: RoadKind::Step,
+                    height: 0.1,
+                    ..base.road
+                },
+                duration: 11.0,
+                ..base
+            },
+            Preset::MathworksQuarterCar => Scenario {
+                vehicle: Vehicle {
+                    sprung_mass: 300.0,
+                    unsprung_mass: 60.0,
+                    suspension_stiffness: 16_000.0,
+                    suspension_damping: 1_000.0,
+                    tyre_stiffness: 190_000.0,
+                    tyre_damping: 0.0,
+                },
+                ..base
+            },
         }
     }
 
