@@ -44,6 +44,9 @@ tests cargo test --target wasm32-unknown-unknown --test web_share
 step "native CLI for the page check (export -> sprung metrics)"
 cargo build --release --bin sprung
 
+step "cross-check: the exported Python script (python-control 0.10, venv under target/) against sprung metrics"
+scripts/export-check.sh
+
 step "page-level check (trunk build --release, headless Chromium)"
 scripts/page-check.sh
 

@@ -17,10 +17,11 @@ use serde::Serialize;
 
 use crate::core::analysis::Analysis;
 use crate::core::lqr;
-use crate::core::scenario::{Scenario, Weighting};
+use crate::core::scenario::{Preset, Scenario, Weighting};
 use crate::core::{locus, tradeoff, tune};
 use crate::error::{Error, FieldError};
-use crate::present::controls;
+use crate::present::script_export::{self, ScriptFormat};
+use crate::present::{benchmarks, controls};
 use crate::present::export::{self, chart_svg, metrics_report, poles_report, write_simulate_csv};
 use crate::present::report::Report;
 
@@ -66,12 +67,19 @@ COMMANDS:
                real part <= -0.1 1/s) as JSON: {\"pid\": {...the pid config schema...},
                \"j_passive\", \"j_pid_current\" (null: not stable), \"j_pid_tuned\", \"j_lqr\",
                \"j_bound\" (the best any controller can do), \"efficiency\": {...j_bound / J...}}
+    export     a self-contained cross-check script (--format python: numpy, scipy, python-control
+               0.10; --format matlab: Control System Toolbox) that builds eq. 4's plant, designs the
+               LQR with ct.lqr / lqr, closes the PID and passive loops, simulates the same road
+               samples and prints the step figures as JSON with the keys of sprung metrics
+    benchmarks the textbook presets (ctms_bus, mathworks_quarter_car) on the config: our open-loop
+               poles and invariant points beside the published ones, and the CTMS design spec
+               (10 cm step: overshoot < 5 %, settling time < 5 s) per suspension, JSON
     help       this text
 
 OPTIONS:
     --config FILE    a JSON scenario (every key optional: a missing key takes the paper's value;
                      unknown keys are errors). Without it, the paper's nominal case.
-    --format FMT     report only: text (default) or json
+    --format FMT     report: text (default) or json; export: python or matlab
     --chart NAME     svg only: travel, body_accel, body_disp or poles
     --x KEY, --y KEY tradeoff only: the grid's weights (config key paths, e.g. lqr.q.0,
                      lqr.limits.body_accel); defaults: the body-acceleration and tyre-deflection
@@ -124,7 +132,8 @@ enum Format {
 struct Args {
     command: Option<String>,
     config: Option<String>,
-    format: Option<Format>,
+    /// `--format` as given; `report` takes text|json, `export` python|matlab.
+    format: Option<String>,
     chart: Option<String>,
     /// Options of `tradeoff` and `locus` (--x, --y, --n, --param, --from, --to), in order given.
     options: Vec<(String, String)>,
@@ -211,15 +220,10 @@ fn parse_args(args: Vec<String>) -> std::result::Result<Args, Failure> {
                     }
                     parsed.config = Some(value);
                 } else {
-                    parsed.format = Some(match value.as_str() {
-                        "text" => Format::Text,
-                        "json" => Format::Json,
-                        other => {
-                            return Err(Failure::Input(format!(
-                                "--format must be text or json, got '{other}'"
-                            )))
-                        }
-                    });
+                    if parsed.format.is_some() {
+                        return Err(Failure::Input("--format given more than once".into()));
+                    }
+                    parsed.format = Some(value);
                 }
             }
             f if f.starts_with('-') && f.len() > 1 => {
@@ -288,12 +292,12 @@ fn dispatch(a: &Args, out: &mut dyn Write) -> std::result::Result<(), Failure> {
     }
     let Some(command) = a.command.as_deref() else {
         return Err(Failure::Input(
-            "missing command: one of lqr, simulate, metrics, poles, report, freq, sweep, svg, rms, tradeoff, locus, tune-pid (try 'sprung --help')".into(),
+            "missing command: one of lqr, simulate, metrics, poles, report, freq, sweep, svg, rms, tradeoff, locus, tune-pid, export, benchmarks (try 'sprung --help')".into(),
         ));
     };
-    const COMMANDS: [&str; 12] = [
+    const COMMANDS: [&str; 14] = [
         "lqr", "simulate", "metrics", "poles", "report", "freq", "sweep", "svg", "rms", "tradeoff",
-        "locus", "tune-pid",
+        "locus", "tune-pid", "export", "benchmarks",
     ];
     if !COMMANDS.contains(&command) {
         return Err(Failure::Input(format!(
@@ -305,11 +309,37 @@ fn dispatch(a: &Args, out: &mut dyn Write) -> std::result::Result<(), Failure> {
             "--chart applies only to svg, not to {command}"
         )));
     }
-    if a.format.is_some() && command != "report" {
+    if a.format.is_some() && command != "report" && command != "export" {
         return Err(Failure::Input(format!(
-            "--format applies only to report, not to {command}"
+            "--format applies only to report and export, not to {command}"
         )));
     }
+    let report_format = match (command, a.format.as_deref()) {
+        ("report", None | Some("text")) => Format::Text,
+        ("report", Some("json")) => Format::Json,
+        ("report", Some(other)) => {
+            return Err(Failure::Input(format!(
+                "--format must be text or json, got '{other}'"
+            )))
+        }
+        _ => Format::Text,
+    };
+    let script_format = match (command, a.format.as_deref()) {
+        ("export", Some(f)) => match ScriptFormat::from_key(f) {
+            Some(f) => Some(f),
+            None => {
+                return Err(Failure::Input(format!(
+                    "--format must be python or matlab, got '{f}'"
+                )))
+            }
+        },
+        ("export", None) => {
+            return Err(Failure::Input(
+                "export needs --format python or --format matlab".into(),
+            ))
+        }
+        _ => None,
+    };
     for (flag, _) in &a.options {
         let allowed = COMMAND_OPTIONS
             .iter()
@@ -342,7 +372,7 @@ fn dispatch(a: &Args, out: &mut dyn Write) -> std::result::Result<(), Failure> {
         "poles" => write_json(out, &poles_report(&scenario)?)?,
         "report" => {
             let report = Report::run(&scenario)?;
-            match a.format.unwrap_or(Format::Text) {
+            match report_format {
                 Format::Text => out.write_all(report.to_text().as_bytes())?,
                 Format::Json => {
                     out.write_all(report.to_json()?.as_bytes())?;
@@ -361,6 +391,19 @@ fn dispatch(a: &Args, out: &mut dyn Write) -> std::result::Result<(), Failure> {
             out.write_all(svg.as_bytes())?;
         }
         "rms" => write_json(out, &export::rms_report(&scenario)?)?,
+        "export" => {
+            if let Some(f) = script_format {
+                out.write_all(script_export::script(&scenario, f)?.as_bytes())?;
+            }
+        }
+        "benchmarks" => {
+            let mut all = Vec::new();
+            for p in Preset::BENCHMARKS {
+                let analysis = Analysis::run(&p.apply_to(&scenario))?;
+                all.push(benchmarks::report(p, &analysis));
+            }
+            write_json(out, &all)?;
+        }
         "tune-pid" => write_json(out, &export::tune_report(&tune::tune(&scenario)?))?,
         "tradeoff" => {
             let run = tradeoff_run(a, &scenario)?;

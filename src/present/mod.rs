@@ -17,6 +17,7 @@ pub mod permalink;
 pub mod pole_locus;
 pub mod report;
 pub mod resolve;
+pub mod script_export;
 pub mod tradeoff_map;
 pub mod tuning;
 pub mod view_model;

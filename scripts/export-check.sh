@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Cross-check of `sprung export --format python`: runs the exported script with python-control 0.10
+# (numpy, scipy, control from PyPI, in a virtual environment under target/) on the paper's case and on
+# the configs of tests/export/, and compares every step figure with `sprung metrics` to 1e-6 relative.
+# Skips (exit 0, saying so) only when `python3 -m venv` is not available.
+# Usage: scripts/export-check.sh [--cli PATH]   (default target/release/sprung, built if missing)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH="$HOME/.cargo/bin:$PATH"
+cli=target/release/sprung
+[ "${1:-}" = "--cli" ] && cli=$2
+venv=target/export-venv
+if ! python3 -m venv --help >/dev/null 2>&1; then
+  echo "export-check: SKIPPED: python3 -m venv is not available on this machine" >&2
+  exit 0
+fi
+if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import control, numpy, scipy; assert control.__version__.startswith("0.10.")' 2>/dev/null; then
+  echo "export-check: creating $venv with numpy, scipy and control 0.10 from PyPI" >&2
+  rm -rf "$venv"
+  python3 -m venv "$venv"
+  "$venv/bin/pip" install --quiet --disable-pip-version-check numpy scipy 'control>=0.10,<0.11'
+fi
+[ -x "$cli" ] || cargo build --release --bin sprung
+out=target/export-check
+mkdir -p "$out"
+worst=0
+for cfg in tests/export/*.json; do
+  name=$(basename "$cfg" .json)
+  "$cli" export --format python --config "$cfg" >"$out/$name.py"
+  "$cli" metrics --config "$cfg" >"$out/$name.sprung.json"
+  "$venv/bin/python" "$out/$name.py" >"$out/$name.python.json"
+  diff=$("$venv/bin/python" - "$out/$name.sprung.json" "$out/$name.python.json" <<'PY'
+import json, sys
+ours, theirs = (json.load(open(f)) for f in sys.argv[1:3])
+worst, where = 0.0, "-"
+for s in ("passive", "pid", "lqr"):
+    for o in ("travel", "body_accel", "body_disp"):
+        for k in ("rise_time", "peak", "settling_time", "peak_time"):
+            a, b = ours[s][o][k], theirs[s][o][k]
+            if (a is None) != (b is None):
+                print(f"inf {s}.{o}.{k}: sprung {a}, python {b}")
+                sys.exit(0)
+            if a is None:
+                continue
+            d = 0.0 if a == b else abs(a - b) / max(abs(a), abs(b))
+            if d > worst:
+                worst, where = d, f"{s}.{o}.{k}"
+print(f"{worst:.3e} {where}")
+PY
+)
+  echo "export-check: $name: worst relative difference $diff" >&2
+  d=${diff%% *}
+  if [ "$d" = inf ] || awk -v d="$d" 'BEGIN { exit !(d > 1e-6) }'; then
+    echo "export-check: FAIL: $name differs from sprung metrics by more than 1e-6 relative ($diff)" >&2
+    exit 1
+  fi
+  worst=$(awk -v a="$worst" -v b="$d" 'BEGIN { print (b > a) ? b : a }')
+done
+echo "export-check: ok, python-control $("$venv/bin/python" -c 'import control; print(control.__version__)') reproduces sprung metrics on $(ls tests/export/*.json | wc -l) configs; worst relative difference $worst" >&2

@@ -1,0 +1,32 @@
+//! The MATLAB (Control System Toolbox) cross-check script: `template.m` with the scenario filled in.
+
+use crate::present::format::round_trip;
+
+const TEMPLATE: &str = include_str!("template.m");
+
+/// The script for the config text `json` (with every key) and, for a random road, its samples.
+pub fn script(json: &str, samples: Option<&[f64]>) -> String {
+    // The config as a cell array of char rows, one per JSON line (a quote doubled).
+    let lines: Vec<String> = json
+        .lines()
+        .map(|l| format!("    '{}'", l.replace('\'', "''")))
+        .collect();
+    let road = match samples {
+        None => "[]".to_string(),
+        Some(z) => {
+            let mut out = String::with_capacity(z.len() * 24 + 2);
+            out.push('[');
+            for (k, v) in z.iter().enumerate() {
+                if k > 0 {
+                    out.push_str(if k % 8 == 0 { " ...\n    " } else { " " });
+                }
+                out.push_str(&round_trip(*v));
+            }
+            out.push(']');
+            out
+        }
+    };
+    TEMPLATE
+        .replace("@@SCENARIO@@", &lines.join(", ...\n"))
+        .replace("@@ROAD_SAMPLES@@", &road)
+}

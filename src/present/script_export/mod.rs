@@ -1,0 +1,81 @@
+//! Cross-check scripts: the scenario as a self-contained Python (python-control) or MATLAB program that
+//! rebuilds eq. 4's plant, designs the LQR with `ct.lqr` / `lqr`, closes the PID and passive loops,
+//! simulates the same road samples and prints the step figures with the keys of `sprung metrics`.
+//! `sprung export --format python|matlab` and the page's two buttons write them;
+//! `scripts/export-check.sh` runs the Python one and compares it with `sprung metrics`.
+//!
+//! The scenario goes into the script as its config JSON (every key written out), so the script reads
+//! the same values the crate does. A deterministic road (bump, step) is rebuilt from its formula; a
+//! random one (ISO 8608, or white noise on) is written out sample by sample.
+
+mod matlab;
+mod python;
+
+use crate::core::road;
+use crate::core::scenario::{RoadKind, Scenario};
+use crate::error::{Error, Result};
+
+/// The language of a cross-check script.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ScriptFormat {
+    Python,
+    Matlab,
+}
+
+impl ScriptFormat {
+    pub const ALL: [ScriptFormat; 2] = [ScriptFormat::Python, ScriptFormat::Matlab];
+
+    /// `python` or `matlab` (the CLI's `--format` value and the page's `data-script`).
+    pub fn key(self) -> &'static str {
+        match self {
+            ScriptFormat::Python => "python",
+            ScriptFormat::Matlab => "matlab",
+        }
+    }
+
+    pub fn from_key(key: &str) -> Option<ScriptFormat> {
+        ScriptFormat::ALL.into_iter().find(|f| f.key() == key)
+    }
+
+    /// The download's file name (a MATLAB function file is named after its function).
+    pub fn file_name(self) -> &'static str {
+        match self {
+            ScriptFormat::Python => "sprung_crosscheck.py",
+            ScriptFormat::Matlab => "sprung_crosscheck.m",
+        }
+    }
+
+    /// The download's MIME type.
+    pub fn mime(self) -> &'static str {
+        match self {
+            ScriptFormat::Python => "text/x-python",
+            ScriptFormat::Matlab => "text/plain",
+        }
+    }
+}
+
+/// The road samples the script must carry: `None` for a road its formula rebuilds.
+fn random_road(s: &Scenario) -> Option<Vec<f64>> {
+    (s.road.kind == RoadKind::Iso8608 || s.noise.is_some()).then(|| road::samples(s))
+}
+
+/// The cross-check script of `s` in format `f`. The scenario is validated first (an error names the
+/// key), so a script is only written for a scenario `sprung metrics` accepts.
+pub fn script(s: &Scenario, f: ScriptFormat) -> Result<String> {
+    s.validate()?;
+    if s.steps() > crate::core::scenario::MAX_STEPS {
+        return Err(Error::Parse {
+            field: "duration".into(),
+            message: "too many steps for a script".into(),
+        });
+    }
+    let json = s.to_json_pretty();
+    let samples = random_road(s);
+    Ok(match f {
+        ScriptFormat::Python => python::script(&json, samples.as_deref()),
+        ScriptFormat::Matlab => matlab::script(&json, samples.as_deref()),
+    })
+}
+
+#[cfg(test)]
+mod tests;

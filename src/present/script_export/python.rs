@@ -1,0 +1,27 @@
+//! The Python (python-control 0.10) cross-check script: `template.py` with the scenario filled in.
+
+use crate::present::format::round_trip;
+
+const TEMPLATE: &str = include_str!("template.py");
+
+/// The script for the config text `json` (with every key) and, for a random road, its samples.
+pub fn script(json: &str, samples: Option<&[f64]>) -> String {
+    let road = match samples {
+        None => "None".to_string(),
+        Some(z) => {
+            let mut out = String::with_capacity(z.len() * 24 + 2);
+            out.push('[');
+            for (k, v) in z.iter().enumerate() {
+                if k > 0 {
+                    out.push_str(if k % 8 == 0 { ",\n    " } else { ", " });
+                }
+                out.push_str(&round_trip(*v));
+            }
+            out.push(']');
+            out
+        }
+    };
+    TEMPLATE
+        .replace("@@SCENARIO@@", json.trim_end())
+        .replace("@@ROAD_SAMPLES@@", &road)
+}
