@@ -260,7 +260,7 @@ mod tests {
     fn every_key_has_a_figure_and_unknown_keys_have_none() {
         let a = Analysis::run(&Scenario::default()).unwrap();
         let keys = all_keys();
-        assert!(keys.len() > 100);
+        assert_eq!(keys.len(), 3 * (3 * 4 + 4 + 3 + 5 + 3 + 2) + 6);
         for k in &keys {
             assert!(figure(&a, k).is_some(), "{k}");
         }
