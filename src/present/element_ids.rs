@@ -55,11 +55,17 @@ pub enum ElementId {
     TunePid,
     TuneCancel,
     TuneProgress,
+    Lessons,
+    LessonsList,
+    LessonsToggle,
+    PresentToggle,
+    Benchmark,
+    ViewPanel,
 }
 
 impl ElementId {
     /// Every element of the table, in page order.
-    pub const ALL: [ElementId; 25] = [
+    pub const ALL: [ElementId; 31] = [
         ElementId::ImportFile,
         ElementId::Share,
         ElementId::Status,
@@ -85,6 +91,12 @@ impl ElementId {
         ElementId::TunePid,
         ElementId::TuneCancel,
         ElementId::TuneProgress,
+        ElementId::Lessons,
+        ElementId::LessonsList,
+        ElementId::LessonsToggle,
+        ElementId::PresentToggle,
+        ElementId::Benchmark,
+        ElementId::ViewPanel,
     ];
 
     /// The element id.
@@ -115,6 +127,12 @@ impl ElementId {
             ElementId::TunePid => "tune-pid",
             ElementId::TuneCancel => "tune-cancel",
             ElementId::TuneProgress => "tune-progress",
+            ElementId::Lessons => "lessons",
+            ElementId::LessonsList => "lessons-list",
+            ElementId::LessonsToggle => "lessons-toggle",
+            ElementId::PresentToggle => "present-toggle",
+            ElementId::Benchmark => "benchmark",
+            ElementId::ViewPanel => "view-panel",
         }
     }
 

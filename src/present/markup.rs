@@ -11,7 +11,7 @@ use crate::core::scenario::Preset;
 use crate::core::scenario::Weighting;
 use crate::core::{Output, Suspension};
 use crate::present::chart_ids::CanvasId;
-use crate::present::controls;
+use crate::present::{chart_summary, controls};
 use crate::present::element_ids::ElementId;
 use crate::present::tradeoff_map;
 use crate::present::view_model::{PzChoice, View, DEFAULT_SPEED, FREQ_CHOICES, SPEEDS};
@@ -63,16 +63,23 @@ pub fn shell() -> String {
     <input type="file" id="{import_file}" accept="application/json,.json" hidden>
     <button type="button" data-action="csv" title="the time responses, same columns as sprung simulate">Download CSV</button>
     <button type="button" data-action="png" title="each chart as PNG">Download PNG</button>
+    <button type="button" data-action="script-python" title="a python-control script that rebuilds this scenario and prints the figures of sprung metrics">Export Python</button>
+    <button type="button" data-action="script-matlab" title="a MATLAB script that rebuilds this scenario and prints the figures of sprung metrics">Export MATLAB</button>
+  </nav>
+  <nav class="modes" aria-label="lessons and projector">
+    <button type="button" id="{lessons_toggle}" aria-expanded="false" aria-controls="{lessons}">Lessons</button>
+    <button type="button" id="{present_toggle}" aria-pressed="false" title="larger text and lines for a projector">Projector</button>
   </nav>
   <output id="{share}" aria-live="polite"></output>
   <output id="{status}" data-compute-ms="" data-draw-ms="" data-updates="0" aria-live="polite">starting…</output>
 </header>
 <div class="layout">
-  <div class="controls" role="form" aria-label="settings">{controls}</div>
+  <aside id="{lessons}" class="lessons" aria-label="lessons" tabindex="0" hidden><h2>Lessons</h2><div id="{lessons_list}">Loading the lessons…</div></aside>
+  <div class="controls" role="form" aria-label="settings" tabindex="0">{controls}</div>
   <main class="views">
     <div id="{error}" role="alert" aria-live="assertive"></div>
     {tabs}
-    <section class="charts" data-view="{view}">
+    <section class="charts" id="{view_panel}" role="tabpanel" aria-label="charts" data-view="{view}">
       {time_figures}
       <figure class="chart pz">
         <div class="pz-bar"><select id="{pz_output}" aria-label="output of the pole-zero map">{pz_options}</select>
@@ -82,12 +89,13 @@ pub fn shell() -> String {
       </figure>
       {extra}
     </section>
-    <section class="figures">
+    <section class="figures" aria-label="figures" tabindex="0">
       <div id="{badges}" class="badges"></div>
       <div id="{comfort}" class="comfort-row" aria-label="comfort and road holding (ISO 2631-1)"></div>
       <div id="{random_road}" class="road-row" aria-label="stationary random-road figures (ISO 8608)"></div>
       <table id="{metrics}"></table>
       <section id="{cost_panel}" class="cost-panel" aria-label="cost on a random road"></section>
+      <section id="{benchmark}" class="benchmark" aria-label="benchmark against published values"></section>
     </section>
   </main>
 </div>"#,
@@ -105,6 +113,12 @@ pub fn shell() -> String {
         tune_pid = ElementId::TunePid.id(),
         tune_cancel = ElementId::TuneCancel.id(),
         tune_progress = ElementId::TuneProgress.id(),
+        lessons = ElementId::Lessons.id(),
+        lessons_list = ElementId::LessonsList.id(),
+        lessons_toggle = ElementId::LessonsToggle.id(),
+        present_toggle = ElementId::PresentToggle.id(),
+        benchmark = ElementId::Benchmark.id(),
+        view_panel = ElementId::ViewPanel.id(),
         random_road = ElementId::RandomRoad.id(),
         pole_readout = ElementId::PoleReadout.id(),
         controls = controls::markup(),
@@ -122,10 +136,12 @@ pub fn tabs() -> String {
         .iter()
         .map(|v| {
             format!(
-                "<button type=\"button\" role=\"tab\" data-view=\"{k}\" id=\"tab-{k}\" aria-selected=\"{sel}\">{l}</button>",
+                "<button type=\"button\" role=\"tab\" data-view=\"{k}\" id=\"tab-{k}\" aria-selected=\"{sel}\" aria-controls=\"{panel}\" tabindex=\"{ti}\">{l}</button>",
                 k = v.key(),
                 l = v.label(),
-                sel = *v == View::default()
+                sel = *v == View::default(),
+                panel = ElementId::ViewPanel.id(),
+                ti = if *v == View::default() { 0 } else { -1 }
             )
         })
         .collect();
@@ -188,10 +204,28 @@ pub fn extra_charts() -> String {
     )
 }
 
-/// A chart's `<canvas>`, or a cursor overlay's.
+/// The element that holds a chart's generated summary ([`crate::present::chart_summary`]).
+fn summary_element(c: CanvasId) -> String {
+    format!(
+        "<p id=\"{}\" class=\"sr-only\"></p>",
+        chart_summary::summary_id(c)
+    )
+}
+
+/// A chart's `<canvas>` (an image with a name and a generated summary), or a cursor overlay's. A time
+/// chart's summary follows its cursor overlay ([`time_figure`]).
 fn chart_canvas(c: CanvasId) -> String {
+    let summary = if c.output().is_some() {
+        String::new()
+    } else {
+        summary_element(c)
+    };
     match c.label() {
-        Some(label) => format!("<canvas id=\"{}\" aria-label=\"{label}\"></canvas>", c.id()),
+        Some(label) => format!(
+            "<canvas id=\"{id}\" role=\"img\" aria-describedby=\"{sid}\" aria-label=\"{label}\"></canvas>{summary}",
+            id = c.id(),
+            sid = chart_summary::summary_id(c)
+        ),
         None => format!(
             "<canvas id=\"{}\" class=\"cursor\" aria-hidden=\"true\"></canvas>",
             c.id()
@@ -203,8 +237,9 @@ fn chart_canvas(c: CanvasId) -> String {
 fn time_figure(c: CanvasId) -> String {
     let cursor = c.cursor().map(chart_canvas).unwrap_or_default();
     format!(
-        "<figure class=\"chart time\">{}{cursor}</figure>",
-        chart_canvas(c)
+        "<figure class=\"chart time\">{}{cursor}{}</figure>",
+        chart_canvas(c),
+        summary_element(c)
     )
 }
 
@@ -257,7 +292,10 @@ mod tests {
                 ElementId::from_id(id).is_some()
                     || CanvasId::from_id(id).is_some()
                     || View::ALL.iter().any(|v| id == format!("tab-{}", v.key()))
-                    || id.starts_with("ctl-"),
+                    || id.starts_with("ctl-")
+                    || id
+                        .strip_suffix("-summary")
+                        .is_some_and(|c| CanvasId::from_id(c).is_some()),
                 "#{id} is in no table"
             );
         }
@@ -294,7 +332,7 @@ mod tests {
             assert_eq!(count(&h, &button), 1, "{p:?}");
         }
         assert_eq!(count(&h, "data-reset=\"1\">Reset to paper</button>"), 1);
-        for action in ["copy-link", "export", "import", "csv", "png"] {
+        for action in ["copy-link", "export", "import", "csv", "png", "script-python", "script-matlab"] {
             assert_eq!(count(&h, &format!("data-action=\"{action}\"")), 1);
         }
         assert!(h.contains(&controls::markup()));
@@ -311,7 +349,7 @@ mod tests {
             "data-view=\"{default}\" id=\"tab-{default}\" aria-selected=\"true\""
         )));
         assert!(shell().contains(&format!(
-            "<section class=\"charts\" data-view=\"{default}\">"
+            "role=\"tabpanel\" aria-label=\"charts\" data-view=\"{default}\">"
         )));
     }
 

@@ -336,8 +336,8 @@ mod tests {
         for p in Preset::ALL {
             let s = p.scenario();
             let f = encode(&s);
-            // The tuned PID preset carries its four gains.
-            assert!(f.len() < 120, "{f}");
+            // The tuned PID preset carries its four gains, a benchmark its vehicle and road.
+            assert!(f.len() < 240, "{f}");
             let d = decode(&f);
             assert!(d.errors.is_empty(), "{:?}", d.errors);
             assert_eq!(d.scenario, s, "{f}");
