@@ -20,10 +20,10 @@ use crate::core::lqr;
 use crate::core::scenario::{Preset, Scenario, Weighting};
 use crate::core::{locus, tradeoff, tune};
 use crate::error::{Error, FieldError};
-use crate::present::script_export::{self, ScriptFormat};
-use crate::present::{benchmarks, controls};
 use crate::present::export::{self, chart_svg, metrics_report, poles_report, write_simulate_csv};
 use crate::present::report::Report;
+use crate::present::script_export::{self, ScriptFormat};
+use crate::present::{benchmarks, controls};
 
 /// The usage text of `sprung --help`.
 pub const USAGE: &str = "\
@@ -296,8 +296,20 @@ fn dispatch(a: &Args, out: &mut dyn Write) -> std::result::Result<(), Failure> {
         ));
     };
     const COMMANDS: [&str; 14] = [
-        "lqr", "simulate", "metrics", "poles", "report", "freq", "sweep", "svg", "rms", "tradeoff",
-        "locus", "tune-pid", "export", "benchmarks",
+        "lqr",
+        "simulate",
+        "metrics",
+        "poles",
+        "report",
+        "freq",
+        "sweep",
+        "svg",
+        "rms",
+        "tradeoff",
+        "locus",
+        "tune-pid",
+        "export",
+        "benchmarks",
     ];
     if !COMMANDS.contains(&command) {
         return Err(Failure::Input(format!(

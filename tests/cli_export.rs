@@ -42,11 +42,17 @@ fn export_needs_a_known_format_and_a_good_config() {
     bad(&["export"], "--format");
     bad(&["export", "--format", "octave"], "--format");
     bad(&["export", "--format", "json"], "--format");
-    bad(&["export", "--format", "python", "--format", "matlab"], "--format");
+    bad(
+        &["export", "--format", "python", "--format", "matlab"],
+        "--format",
+    );
     bad(&["report", "--format", "python"], "--format");
     bad(&["lqr", "--format", "python"], "--format");
     for (cfg, key) in [
-        (r#"{"vehicle": {"tyre_damping": -1}}"#, "vehicle.tyre_damping"),
+        (
+            r#"{"vehicle": {"tyre_damping": -1}}"#,
+            "vehicle.tyre_damping",
+        ),
         (r#"{"vehicle": {"sprung_mass": 0}}"#, "vehicle.sprung_mass"),
         (r#"{"lqr": {"r": "x"}}"#, "lqr.r"),
         (r#"{"dt": 1e-9}"#, "dt"),
@@ -54,7 +60,10 @@ fn export_needs_a_known_format_and_a_good_config() {
     ] {
         let p = config(cfg);
         for f in ["python", "matlab"] {
-            bad(&["export", "--format", f, "--config", p.to_str().unwrap()], key);
+            bad(
+                &["export", "--format", f, "--config", p.to_str().unwrap()],
+                key,
+            );
         }
         let _ = std::fs::remove_file(p);
     }

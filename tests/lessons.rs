@@ -12,7 +12,11 @@ const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/www/lessons");
 fn every_lesson_file_is_listed_decodes_and_names_live_figures() {
     let index = std::fs::read_to_string(format!("{DIR}/index.json")).unwrap();
     let names = lessons::parse_index(&index).unwrap();
-    assert!(names.len() >= 6, "at least six lessons, got {}", names.len());
+    assert!(
+        names.len() >= 6,
+        "at least six lessons, got {}",
+        names.len()
+    );
     let listed: BTreeSet<&str> = names.iter().map(String::as_str).collect();
     assert_eq!(listed.len(), names.len(), "a lesson listed twice");
     let on_disk: BTreeSet<String> = std::fs::read_dir(DIR)
@@ -22,7 +26,10 @@ fn every_lesson_file_is_listed_decodes_and_names_live_figures() {
         .collect();
     assert_eq!(
         on_disk,
-        listed.iter().map(|s| s.to_string()).collect::<BTreeSet<_>>(),
+        listed
+            .iter()
+            .map(|s| s.to_string())
+            .collect::<BTreeSet<_>>(),
         "every lesson file is in index.json and every listed file exists"
     );
     for name in &names {

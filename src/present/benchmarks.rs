@@ -114,7 +114,11 @@ pub fn ctms_spec(a: &Analysis) -> Vec<SpecCheck> {
         .iter()
         .map(|&s| {
             let zs = a.get(s).trace.get(Output::BodyDisp);
-            let top = zs.iter().skip(i0).cloned().fold(f64::NEG_INFINITY, f64::max);
+            let top = zs
+                .iter()
+                .skip(i0)
+                .cloned()
+                .fold(f64::NEG_INFINITY, f64::max);
             let overshoot = if h != 0.0 { (top - h) / h } else { f64::NAN };
             let settling_time = a.metric(s, Output::BodyDisp).settling_time.map(|t| t - t0);
             let stable = a.is_stable(s);
@@ -272,7 +276,10 @@ mod tests {
         assert_eq!(ours.len(), 2);
         // Published to 4 decimals.
         for (o, p) in ours.iter().zip(CTMS_POLES) {
-            assert!((o[0] - p[0]).abs() < 1e-4 && (o[1] - p[1]).abs() < 1e-4, "{o:?} vs {p:?}");
+            assert!(
+                (o[0] - p[0]).abs() < 1e-4 && (o[1] - p[1]).abs() < 1e-4,
+                "{o:?} vs {p:?}"
+            );
         }
     }
 

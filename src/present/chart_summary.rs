@@ -34,12 +34,7 @@ pub fn summary(c: CanvasId, a: &Analysis) -> String {
                     .peak_time
                     .map_or(String::new(), |t| format!(" at {} s", sig(t, 4)));
                 let tag = if a.is_stable(s) { "" } else { " (unstable)" };
-                format!(
-                    "{}{tag} {} {}{at}",
-                    s.label(),
-                    sig(m.peak, 3),
-                    o.unit()
-                )
+                format!("{}{tag} {} {}{at}", s.label(), sig(m.peak, 3), o.unit())
             })
             .collect();
         return format!("peak {}: {}.", o.label().to_lowercase(), parts.join("; "));
@@ -50,17 +45,16 @@ pub fn summary(c: CanvasId, a: &Analysis) -> String {
                 .iter()
                 .map(|&s| {
                     let pz = &a.get(s).pole_zero;
-                    let top = pz
-                        .poles
-                        .iter()
-                        .max_by(|p, q| p.re.total_cmp(&q.re))
-                        .map_or(String::new(), |p| {
+                    let top = pz.poles.iter().max_by(|p, q| p.re.total_cmp(&q.re)).map_or(
+                        String::new(),
+                        |p| {
                             format!(
                                 ", largest real part {} 1/s at {} Hz",
                                 sig(p.re, 3),
                                 sig(p.im.abs() / (2.0 * std::f64::consts::PI), 3)
                             )
-                        });
+                        },
+                    );
                     format!(
                         "{} {} ({} poles{top})",
                         s.label(),
@@ -74,8 +68,14 @@ pub fn summary(c: CanvasId, a: &Analysis) -> String {
         CanvasId::Freq => {
             let ip = invariant_point(a);
             let modes = freq::passive_modes(&a.scenario.plant_vehicle()).ok();
-            let mode = |m: Option<freq::Mode>| m.map_or("none".to_string(), |m| format!("{} Hz", sig(m.natural_hz, 3)));
-            let (body, hop) = modes.map_or(("none".into(), "none".into()), |m| (mode(m.body), mode(m.wheel_hop)));
+            let mode = |m: Option<freq::Mode>| {
+                m.map_or("none".to_string(), |m| {
+                    format!("{} Hz", sig(m.natural_hz, 3))
+                })
+            };
+            let (body, hop) = modes.map_or(("none".into(), "none".into()), |m| {
+                (mode(m.body), mode(m.wheel_hop))
+            });
             let damped = if a.scenario.vehicle.tyre_damping != 0.0 {
                 " (approximate: the tyre is damped)"
             } else {
@@ -90,7 +90,13 @@ pub fn summary(c: CanvasId, a: &Analysis) -> String {
         CanvasId::Robust => {
             let parts: Vec<String> = Suspension::ALL
                 .iter()
-                .map(|&s| format!("{} {}", s.label(), stability_word(a.get(s).pole_zero.stability)))
+                .map(|&s| {
+                    format!(
+                        "{} {}",
+                        s.label(),
+                        stability_word(a.get(s).pole_zero.stability)
+                    )
+                })
                 .collect();
             format!(
                 "stability margin and peak body displacement for a sprung-mass error of −30 % to +50 %, controllers fixed; at the current error ({} %): {}.",
@@ -144,9 +150,16 @@ mod tests {
         let m = a.metric(Suspension::Lqr, Output::Travel);
         assert!(s.starts_with("peak suspension travel"), "{s}");
         let lqr = Suspension::Lqr.label();
-        let want = format!("{lqr} {} m at {} s", sig(m.peak, 3), sig(m.peak_time.unwrap(), 4));
+        let want = format!(
+            "{lqr} {} m at {} s",
+            sig(m.peak, 3),
+            sig(m.peak_time.unwrap(), 4)
+        );
         assert!(s.contains(&want), "{s}");
-        assert!(s.contains(&format!("{} (unstable)", Suspension::Pid.label())), "{s}");
+        assert!(
+            s.contains(&format!("{} (unstable)", Suspension::Pid.label())),
+            "{s}"
+        );
     }
 
     #[test]

@@ -534,8 +534,25 @@ pub fn apply(base: &Scenario, values: &[(String, Raw)]) -> Result<Scenario, Fiel
     Scenario::from_json_unchecked(&text).map_err(FieldError::from)
 }
 
+/// One Shift+arrow step of a slider: a twentieth of its range in whole steps (at least one), clamped
+/// to the range; `sign` is +1 or −1.
+pub fn coarse_step(value: f64, min: f64, max: f64, step: f64, sign: f64) -> f64 {
+    let coarse = ((max - min) / 20.0 / step).round().max(1.0) * step;
+    (value + sign * coarse).clamp(min, max)
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_coarse_step_is_a_twentieth_of_the_range_in_whole_steps() {
+        // A log slider over 14.5 decades in steps of 0.01: 0.72 decades (72 steps of 0.01).
+        let v = super::coarse_step(10.0, -2.5, 12.0, 0.01, 1.0);
+        assert!((v - 10.725).abs() < 1e-9, "{v}");
+        assert_eq!(super::coarse_step(11.9, -2.5, 12.0, 0.01, 1.0), 12.0);
+        assert_eq!(super::coarse_step(0.0, 0.0, 1.0, 0.5, -1.0), 0.0);
+        assert_eq!(super::coarse_step(0.0, 0.0, 1.0, 0.5, 1.0), 0.5);
+    }
+
     use super::*;
 
     #[test]

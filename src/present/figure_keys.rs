@@ -226,9 +226,13 @@ pub fn figure(a: &Analysis, key: &str) -> Option<Figure> {
         ["modes", which] if *which == "body_hz" || *which == "wheel_hop_hz" => {
             let modes = freq::passive_modes(&a.scenario.plant_vehicle()).map_err(|e| e.to_string());
             let m = modes.and_then(|m| {
-                if *which == "body_hz" { m.body } else { m.wheel_hop }
-                    .map(|m| m.natural_hz)
-                    .ok_or_else(|| "no such mode (overdamped)".to_string())
+                if *which == "body_hz" {
+                    m.body
+                } else {
+                    m.wheel_hop
+                }
+                .map(|m| m.natural_hz)
+                .ok_or_else(|| "no such mode (overdamped)".to_string())
             });
             let label = if *which == "body_hz" {
                 "passive body mode"
@@ -286,7 +290,10 @@ mod tests {
         let re = v("poles.pid.max_real").unwrap();
         assert!((re - 0.0067).abs() < 0.0005, "{re}");
         let hz = v("poles.pid.max_real_hz").unwrap();
-        assert!((hz - 48.2 / (2.0 * std::f64::consts::PI)).abs() < 0.02, "{hz}");
+        assert!(
+            (hz - 48.2 / (2.0 * std::f64::consts::PI)).abs() < 0.02,
+            "{hz}"
+        );
         assert!(v("rms.pid.aw").is_err());
         // √(100000/43)/2π, computed here.
         let f = v("invariant.f_hz").unwrap();
@@ -296,6 +303,9 @@ mod tests {
         let max = force.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         assert_eq!(v("extremes.pid.max_force").unwrap(), max);
         assert_eq!(figure(&a, "metrics.lqr.travel.peak").unwrap().unit, "m");
-        assert_eq!(figure(&a, "metrics.lqr.travel.peak_time").unwrap().unit, "s");
+        assert_eq!(
+            figure(&a, "metrics.lqr.travel.peak_time").unwrap().unit,
+            "s"
+        );
     }
 }

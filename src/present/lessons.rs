@@ -45,8 +45,7 @@ pub fn parse_index(text: &str) -> Result<Vec<String>, String> {
         let ok = n.ends_with(".json")
             && !n.contains('/')
             && !n.contains("..")
-            && n
-                .chars()
+            && n.chars()
                 .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
         if !ok {
             return Err(format!(
@@ -187,7 +186,10 @@ mod tests {
         assert!(p.contains("rms.car.aw"), "{p}");
         assert!(p.contains("cinema"), "{p}");
         let e = parse("x.json", r#"{"title": "t", "text": [], "fragment": 3}"#).unwrap_err();
-        assert!(e.contains("lessons/x.json") && e.contains("fragment"), "{e}");
+        assert!(
+            e.contains("lessons/x.json") && e.contains("fragment"),
+            "{e}"
+        );
         let e = parse("x.json", r#"{"title": "t", "bogus": 1}"#).unwrap_err();
         assert!(e.contains("bogus"), "{e}");
         assert!(parse("x.json", "not json").is_err());
@@ -195,7 +197,10 @@ mod tests {
         assert!(parse_index(r#"["a/b.json"]"#).is_err());
         assert!(parse_index(r#"["a.html"]"#).is_err());
         assert!(parse_index(r#"{"a": 1}"#).is_err());
-        assert_eq!(parse_index(r#"["a-b_1.json"]"#).unwrap(), vec!["a-b_1.json"]);
+        assert_eq!(
+            parse_index(r#"["a-b_1.json"]"#).unwrap(),
+            vec!["a-b_1.json"]
+        );
     }
 
     #[test]

@@ -11,10 +11,10 @@ use crate::core::scenario::Preset;
 use crate::core::scenario::Weighting;
 use crate::core::{Output, Suspension};
 use crate::present::chart_ids::CanvasId;
-use crate::present::{chart_summary, controls};
 use crate::present::element_ids::ElementId;
 use crate::present::tradeoff_map;
 use crate::present::view_model::{PzChoice, View, DEFAULT_SPEED, FREQ_CHOICES, SPEEDS};
+use crate::present::{chart_summary, controls};
 
 /// The whole page shell: header (title, presets, legend, toolbar, share and status lines), the
 /// controls, the error line, the view tabs, the charts and the figures.
@@ -332,7 +332,15 @@ mod tests {
             assert_eq!(count(&h, &button), 1, "{p:?}");
         }
         assert_eq!(count(&h, "data-reset=\"1\">Reset to paper</button>"), 1);
-        for action in ["copy-link", "export", "import", "csv", "png", "script-python", "script-matlab"] {
+        for action in [
+            "copy-link",
+            "export",
+            "import",
+            "csv",
+            "png",
+            "script-python",
+            "script-matlab",
+        ] {
             assert_eq!(count(&h, &format!("data-action=\"{action}\"")), 1);
         }
         assert!(h.contains(&controls::markup()));

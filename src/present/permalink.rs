@@ -127,6 +127,32 @@ pub fn encode(s: &Scenario) -> String {
     parts.join("&")
 }
 
+/// The page option for projector mode: `present=1` in a fragment switches it on (it is not a config
+/// key, so a link carries it beside the scenario and [`decode`] leaves the scenario alone).
+pub const PRESENT_KEY: &str = "present";
+
+/// Whether `fragment` asks for projector mode (`present=1`, `on` or `true`).
+pub fn present_flag(fragment: &str) -> bool {
+    let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
+    fragment
+        .split('&')
+        .filter_map(|p| p.split_once('='))
+        .any(|(k, v)| unescape(k) == PRESENT_KEY && switch(&unescape(v)) == Some(true))
+}
+
+/// `fragment` with projector mode on or off.
+pub fn with_present(fragment: &str, on: bool) -> String {
+    let kept: Vec<&str> = fragment
+        .split('&')
+        .filter(|p| !p.is_empty() && p.split_once('=').map_or(*p, |(k, _)| k) != PRESENT_KEY)
+        .collect();
+    let mut out = kept.join("&");
+    if on {
+        out.push_str("&present=1");
+    }
+    out
+}
+
 /// A decoded fragment: the scenario and the pairs that were dropped, each with its message.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Decoded {
@@ -246,6 +272,16 @@ fn decode_unordered(fragment: &str) -> Decoded {
             // "=x" or "=": no key, nothing to apply.
             continue;
         }
+        if key == PRESENT_KEY {
+            // A page option, not a config key: projector mode (see [`present_flag`]).
+            if switch(&text).is_none() {
+                errors.push(FieldError {
+                    field: PRESENT_KEY.into(),
+                    message: format!("{PRESENT_KEY} must be 1 or 0, got {text:?}"),
+                });
+            }
+            continue;
+        }
         if key == "v" || key == "version" {
             match text.parse::<u32>() {
                 Ok(v) if (1..=CONFIG_VERSION).contains(&v) => {}
@@ -329,6 +365,22 @@ mod tests {
         assert_eq!(encode(&Scenario::default()), "v=1");
         assert_eq!(decode("v=1").scenario, Scenario::default());
         assert_eq!(decode("").scenario, Scenario::default());
+    }
+
+    #[test]
+    fn the_projector_flag_is_a_page_option_not_a_config_key() {
+        let d = decode("v=1&vehicle.sprung_mass=300&present=1");
+        assert!(d.errors.is_empty(), "{:?}", d.errors);
+        assert_eq!(d.scenario.vehicle.sprung_mass, 300.0);
+        assert!(present_flag("#v=1&present=1"));
+        assert!(!present_flag("v=1&present=0"));
+        assert!(!present_flag("v=1"));
+        let d = decode("v=1&present=maybe");
+        assert_eq!(d.errors.len(), 1);
+        assert!(d.errors[0].message.contains("present"));
+        assert_eq!(with_present("v=1&present=1", false), "v=1");
+        assert_eq!(with_present("v=1", true), "v=1&present=1");
+        assert_eq!(with_present("v=1&present=1", true), "v=1&present=1");
     }
 
     #[test]

@@ -10,7 +10,7 @@ use web_sys::Element;
 use super::events::{self, Listener};
 use super::state::{request_frame, Drawing, Frame, MountOptions, PendingJob, State};
 use super::status::{self, UpdateTimes};
-use super::{dom, figures, share, sync, tune, views, warmup};
+use super::{dom, figures, lessons, share, sync, tune, views, warmup};
 use crate::core::analysis::Analysis;
 use crate::core::scenario::Scenario;
 use crate::error::FieldError;
@@ -90,6 +90,7 @@ pub fn mount_with(
 ) -> Result<App, JsError> {
     root.set_inner_html(&markup::shell());
     root.class_list().add_1("sprung-app").map_err(dom::js_err)?;
+    super::modes::set_present(root, super::modes::is_present());
     let state = Rc::new(RefCell::new(State::new(root, initial.clone(), options)));
     share::install_url_writer(&state);
     sync::write_controls(root, &initial);
@@ -117,6 +118,7 @@ pub fn mount_with(
     }
 
     let listeners = events::listen(&state, &frame, root, options)?;
+    lessons::load(root);
     run_update(&state);
     warmup::schedule(root.clone(), initial, 0);
     Ok(App {

@@ -10,7 +10,7 @@ use web_sys::{Element, Event, EventTarget, MouseEvent};
 
 use super::dom::{self, as_select};
 use super::state::{load_scenario, request_frame, Frame, MountOptions, State};
-use super::{locus, share, sync, tradeoff, tune, views};
+use super::{lessons, locus, modes, share, sync, tradeoff, tune, views};
 use crate::core::scenario::Preset;
 use crate::core::Output;
 use crate::present::chart_ids::CanvasId;
@@ -87,6 +87,21 @@ pub(super) fn listen(
                 return;
             }
             if let Some(target) = target_element(&ev) {
+                let root = st.borrow().root.clone();
+                if modes::on_click(&root, &target) {
+                    {
+                        let mut s = st.borrow_mut();
+                        s.dirty = true;
+                        s.redraw = true;
+                    }
+                    share::write_present_flag(&st);
+                    request_frame(&st, &fr);
+                    return;
+                }
+                if lessons::on_click(&st, &target) {
+                    request_frame(&st, &fr);
+                    return;
+                }
                 if tune::on_click(&st, &target) {
                     request_frame(&st, &fr);
                     return;
@@ -122,6 +137,14 @@ pub(super) fn listen(
             request_frame(&st, &fr);
         });
         add(&mut listeners, dom::window()?.into(), "resize", cb)?;
+    }
+    // Arrow keys over the tabs, Shift+arrow on a slider.
+    {
+        let r = root.clone();
+        let cb = Closure::<dyn FnMut(Event)>::new(move |ev: Event| {
+            modes::on_keydown(&r, &ev);
+        });
+        add(&mut listeners, root.clone().into(), "keydown", cb)?;
     }
     // A slider with a pole locus shows it while it has focus.
     for kind in ["focusin", "focusout"] {

@@ -6,8 +6,9 @@ use web_sys::Element;
 
 use super::dom::query;
 use crate::core::analysis::Analysis;
+use crate::present::chart_ids::CanvasId;
 use crate::present::element_ids::ElementId;
-use crate::present::{cost_panel, figures};
+use crate::present::{benchmarks, chart_summary, cost_panel, figures};
 
 /// Fills the figures of `a`, with the tuned PID's cost `tuned` in the cost panel.
 pub fn render(root: &Element, a: &Analysis, tuned: Option<f64>) {
@@ -17,9 +18,17 @@ pub fn render(root: &Element, a: &Analysis, tuned: Option<f64>) {
         (ElementId::Comfort, figures::comfort_row(a)),
         (ElementId::RandomRoad, figures::random_road_row(a)),
         (ElementId::CostPanel, cost_panel::panel(a, tuned)),
+        (ElementId::Benchmark, benchmarks::panel(a)),
     ] {
         if let Some(e) = query(root, &id.selector()) {
             e.set_inner_html(&html);
         }
     }
+    // Each chart's text alternative, and the open lesson answers.
+    for c in CanvasId::CHARTS {
+        if let Some(e) = query(root, &format!("#{}", chart_summary::summary_id(c))) {
+            e.set_text_content(Some(&chart_summary::summary(c, a)));
+        }
+    }
+    super::lessons::refresh(root, a);
 }

@@ -18,7 +18,9 @@ mod canvas;
 mod dom;
 mod events;
 mod figures;
+mod lessons;
 mod locus;
+mod modes;
 mod share;
 mod state;
 mod status;
@@ -54,6 +56,11 @@ pub fn start() -> Result<(), JsValue> {
             hash
         };
         let decoded = crate::present::permalink::decode(&fragment);
+        if crate::present::permalink::present_flag(&fragment) {
+            if let Some(h) = doc.document_element() {
+                let _ = h.class_list().add_1("present");
+            }
+        }
         let options = MountOptions {
             sync_url: true,
             storage: true,

@@ -11,6 +11,7 @@ use web_sys::{Element, Event};
 
 use super::canvas::canvas;
 use super::dom::{self, as_input, query};
+use super::modes;
 use super::state::{load_scenario, request_frame, Frame, State};
 use super::status::show_errors;
 use crate::core::scenario::Scenario;
@@ -18,6 +19,7 @@ use crate::error::FieldError;
 use crate::present::chart_ids::CanvasId;
 use crate::present::element_ids::ElementId;
 use crate::present::permalink;
+use crate::present::script_export::{self, ScriptFormat};
 
 /// The localStorage key of the last good settings (a permalink fragment).
 pub const STORAGE_KEY: &str = "sprung.last";
@@ -58,7 +60,7 @@ pub(super) fn remember(s: &mut State) {
 
 /// Writes the permalink of the current settings now.
 fn write_url(s: &mut State, push: bool) {
-    let fragment = permalink::encode(&s.scenario);
+    let fragment = permalink::with_present(&permalink::encode(&s.scenario), modes::is_present());
     if s.options.sync_url && fragment != s.fragment {
         if let Some(history) = web_sys::window().and_then(|w| w.history().ok()) {
             let url = format!("#{fragment}");
@@ -77,6 +79,11 @@ fn write_url(s: &mut State, push: bool) {
     s.fragment = fragment;
 }
 
+/// Rewrites the URL (in place) after projector mode was switched, so that a link carries it.
+pub(super) fn write_present_flag(st: &Rc<RefCell<State>>) {
+    write_url(&mut st.borrow_mut(), false);
+}
+
 /// Back/forward or a hand-edited fragment: restores the settings of that entry (our own writes are
 /// not navigation).
 pub(super) fn on_navigate(st: &Rc<RefCell<State>>, fr: &Frame) {
@@ -88,6 +95,10 @@ pub(super) fn on_navigate(st: &Rc<RefCell<State>>, fr: &Frame) {
         return;
     }
     let decoded = permalink::decode(&fragment);
+    {
+        let root = st.borrow().root.clone();
+        modes::set_present(&root, permalink::present_flag(&fragment));
+    }
     load_scenario(st, decoded.scenario, false);
     st.borrow_mut().fragment = fragment;
     if !decoded.errors.is_empty() {
@@ -180,6 +191,17 @@ pub(super) fn on_action(st: &Rc<RefCell<State>>, ev: &Event) {
             match csv {
                 Some(text) => download("sprung-simulate.csv", "text/csv", &text),
                 None => Ok(()),
+            }
+        }
+        "script-python" | "script-matlab" => {
+            let f = ScriptFormat::from_key(action.trim_start_matches("script-"))
+                .unwrap_or(ScriptFormat::Python);
+            match script_export::script(&scenario, f) {
+                Ok(text) => download(f.file_name(), f.mime(), &text),
+                Err(e) => {
+                    show_errors(&root, &[FieldError::from(e)]);
+                    Ok(())
+                }
             }
         }
         "png" => {

@@ -128,6 +128,7 @@ pub fn show(root: &Element, views: &mut Views, v: View) {
     for t in dom::query_all(root, ".view-tabs [data-view]") {
         let on = t.get_attribute("data-view").as_deref() == Some(v.key());
         let _ = t.set_attribute("aria-selected", if on { "true" } else { "false" });
+        let _ = t.set_attribute("tabindex", if on { "0" } else { "-1" });
     }
     // Canvases that were hidden have no size yet: draw them now that they are laid out.
     for s in drawn_in(v) {
@@ -197,6 +198,12 @@ pub fn on_click(root: &Element, views: &mut Views, target: &Element) -> bool {
         .flatten()
         .is_some()
     {
+        if super::modes::reduced_motion() {
+            // Reduced motion: Play steps the time by a tenth of the window instead of running.
+            views.time += 0.5;
+            views.anim_dirty = true;
+            return true;
+        }
         let on = !views.playing;
         set_playing(root, views, on);
         views.anim_dirty = true;
@@ -207,7 +214,8 @@ pub fn on_click(root: &Element, views: &mut Views, target: &Element) -> bool {
 
 fn style(dpr: f64) -> Style {
     Style {
-        scale: dpr,
+        // Projector mode draws labels and lines larger on the same canvas.
+        scale: dpr * super::modes::chart_scale(),
         ..Style::default()
     }
 }

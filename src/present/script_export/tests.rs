@@ -36,7 +36,9 @@ fn a_bad_scenario_gets_no_script_and_the_error_names_the_key() {
     let mut s = Scenario::default();
     s.vehicle.sprung_mass = -1.0;
     let e = script(&s, ScriptFormat::Python).unwrap_err();
-    assert!(crate::error::FieldError::from(e).message.contains("vehicle.sprung_mass"));
+    assert!(crate::error::FieldError::from(e)
+        .message
+        .contains("vehicle.sprung_mass"));
     assert_eq!(ScriptFormat::from_key("python"), Some(ScriptFormat::Python));
     assert_eq!(ScriptFormat::from_key("octave"), None);
 }
