@@ -85,8 +85,9 @@ if [ "$node_major" -lt 20 ]; then
   exit 1
 fi
 if [ ! -x tests/page/node_modules/.bin/wasm-opt ] || [ ! -d tests/page/node_modules/playwright-core ] \
+   || [ ! -f tests/page/node_modules/axe-core/axe.min.js ] \
    || [ tests/page/package-lock.json -nt tests/page/node_modules/.package-lock.json ]; then
-  say "installing the npm packages of tests/page (playwright-core, binaryen)"
+  say "installing the npm packages of tests/page (playwright-core, axe-core, binaryen)"
   (cd tests/page && npm ci --no-audit --no-fund --silent)
 fi
 say "ok: $(wasm-bindgen --version 2>/dev/null), $(trunk --version 2>/dev/null || echo 'no trunk'), $(chromium --version 2>/dev/null || echo 'no chromium'), $(tests/page/node_modules/.bin/wasm-opt --version 2>/dev/null || echo 'no wasm-opt')"

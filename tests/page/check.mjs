@@ -12,6 +12,12 @@
 //   figure cell's data-value to 1e-9 relative; Import config (#import-file) shows the file in the
 //   controls, and a malformed file or one with an unknown key shows a message naming the key and
 //   changes nothing.
+// Classroom (always, tests/page/classroom.mjs): axe-core finds no serious or critical violation in any
+//   view or the lessons panel; charts have text alternatives; tabs take arrow keys; labels are whole and
+//   log sliders at least 160 px at 1280×800; Shift+arrow steps coarsely; a lesson sets its scenario and
+//   its answer follows the live figures; projector mode (present=1) at 1920×1080 has text of at least
+//   18 px and no overlap; reduced motion stops the animation; with the network off a reload still
+//   works (service worker), all from the sub-path /sprung/ the page is served under.
 // Trade-off (always): the Trade-off tab's map completes (all 576 designs), is drawn, and stays inside the
 //   viewport without overlapping the controls or the figures, at both sizes.
 // --measure: 100 scripted slider moves per slider group, median and worst compute/draw from #status,
@@ -24,6 +30,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import os from 'node:os';
 import { execFileSync } from 'node:child_process';
+import { classroomChecks } from './classroom.mjs';
 
 const args = process.argv.slice(2);
 const opt = (name, dflt) => {
@@ -38,9 +45,12 @@ const measure = flag('--measure');
 const cli = path.resolve(opt('--cli', 'target/release/sprung'));
 
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.png': 'image/png', '.svg': 'image/svg+xml', '.json': 'application/json' };
+// The page is served from a sub-path, as on a static host (GitHub Pages, a department server).
+const SUB = '/sprung';
 const server = http.createServer((req, res) => {
   const url = new URL(req.url, 'http://x');
-  let file = path.join(dist, decodeURIComponent(url.pathname));
+  if (!url.pathname.startsWith(SUB + '/')) { res.writeHead(404); res.end('not found'); return; }
+  let file = path.join(dist, decodeURIComponent(url.pathname.slice(SUB.length)));
   if (!file.startsWith(dist)) { res.writeHead(403); res.end(); return; }
   if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
   fs.readFile(file, (err, data) => {
@@ -50,7 +60,7 @@ const server = http.createServer((req, res) => {
   });
 });
 await new Promise((r) => server.listen(0, '127.0.0.1', r));
-const base = `http://127.0.0.1:${server.address().port}/`;
+const base = `http://127.0.0.1:${server.address().port}${SUB}/`;
 
 const browser = await chromium.launch({
   executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
@@ -61,14 +71,14 @@ const failures = [];
 const fail = (m) => { failures.push(m); console.error('FAIL: ' + m); };
 const report = { base, viewports: {}, groups: {} };
 
-async function openPage(width, height) {
+async function openPage(width, height, url = base) {
   const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: 1 });
   const page = await context.newPage();
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(String(e)));
   const t0 = Date.now();
-  await page.goto(base, { waitUntil: 'load' });
+  await page.goto(url, { waitUntil: 'load' });
   await page.waitForFunction(() => Number(document.querySelector('#status')?.dataset.updates || 0) >= 1, null, { timeout: 30000 });
   const firstDraw = await page.evaluate(() => Number(document.querySelector('#status').dataset.firstDrawMs || NaN));
   return { context, page, errors, firstDraw, wall: Date.now() - t0 };
@@ -465,8 +475,12 @@ if (measure) {
   await context.close();
 }
 
+// ---- Classroom: accessibility, controls, lessons, projector mode, offline (tests/page/classroom.mjs).
+await classroomChecks({ browser, base, fail, shots, report, openAt: openPage, layoutCheck });
+
 await browser.close();
 server.close();
+
 if (jsonOut) fs.writeFileSync(jsonOut, JSON.stringify(report, null, 2));
 if (failures.length) { console.error(`page check: ${failures.length} failed`); process.exit(1); }
 console.log('page check: ok');

@@ -1,0 +1,77 @@
+// axe-core 4 (npm) audit of a loaded Sprung page: injects axe into the page and runs it in each view
+// and in the lessons panel. Used by classroom.mjs (the page check) and, standalone, to audit any build:
+//   node tests/page/axe.mjs --dist DIR     (serves DIR under /sprung/ and prints the violations)
+import fs from 'node:fs';
+import path from 'node:path';
+import { createRequire } from 'node:module';
+
+const require = createRequire(import.meta.url);
+const axeSource = fs.readFileSync(require.resolve('axe-core/axe.min.js'), 'utf8');
+
+// Violations of the current state of `page`: [{ id, impact, nodes, targets }].
+export async function axeViolations(page) {
+  const loaded = await page.evaluate(() => typeof window.axe !== 'undefined');
+  if (!loaded) await page.evaluate(axeSource);
+  return page.evaluate(async () => {
+    const r = await window.axe.run(document, { resultTypes: ['violations'] });
+    return r.violations.map((v) => ({ id: v.id, impact: v.impact, nodes: v.nodes.length, targets: v.nodes.slice(0, 4).map((n) => n.target.join(' ')) }));
+  });
+}
+
+// Every view (clicking each tab) and, if the page has one, the lessons panel with an answer open.
+export async function auditViews(page) {
+  const out = {};
+  const views = await page.evaluate(() => [...document.querySelectorAll('.view-tabs [data-view]')].map((t) => t.dataset.view));
+  for (const v of views) {
+    await page.click(`.view-tabs [data-view=${v}]`);
+    await page.waitForTimeout(400);
+    out[v] = await axeViolations(page);
+  }
+  await page.click('.view-tabs [data-view=time]');
+  if (await page.$('#lessons-toggle')) {
+    await page.click('#lessons-toggle');
+    await page.waitForFunction(() => document.querySelectorAll('.lesson').length >= 6, null, { timeout: 20000 });
+    await page.click('[data-lesson-answer="0"]');
+    await page.waitForTimeout(200);
+    out.lessons = await axeViolations(page);
+    await page.click('[data-lesson-answer="0"]');
+    await page.click('#lessons-toggle');
+  }
+  return out;
+}
+
+// Counts of serious and critical violations (rules and nodes) over an audit.
+export function severe(audit) {
+  let rules = 0, nodes = 0;
+  for (const list of Object.values(audit)) for (const v of list) if (v.impact === 'serious' || v.impact === 'critical') { rules++; nodes += v.nodes; }
+  return { rules, nodes };
+}
+
+if (import.meta.url === `file://${process.argv[1]}`) {
+  const { chromium } = await import('playwright-core');
+  const http = await import('node:http');
+  const args = process.argv.slice(2);
+  const dist = path.resolve(args[args.indexOf('--dist') + 1]);
+  const server = http.createServer((req, res) => {
+    const p = new URL(req.url, 'http://x').pathname;
+    if (!p.startsWith('/sprung/')) { res.writeHead(404); res.end(); return; }
+    let file = path.join(dist, decodeURIComponent(p.slice('/sprung'.length)));
+    if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
+    fs.readFile(file, (err, data) => {
+      if (err) { res.writeHead(404); res.end(); return; }
+      const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.json': 'application/json' };
+      res.writeHead(200, { 'Content-Type': types[path.extname(file)] || 'application/octet-stream' });
+      res.end(data);
+    });
+  });
+  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  const browser = await chromium.launch({ executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'] });
+  const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
+  await page.goto(`http://127.0.0.1:${server.address().port}/sprung/`, { waitUntil: 'load' });
+  await page.waitForFunction(() => Number(document.querySelector('#status')?.dataset.updates || 0) >= 1, null, { timeout: 30000 });
+  const audit = await auditViews(page);
+  console.log(JSON.stringify(audit, null, 1));
+  console.log('serious+critical:', JSON.stringify(severe(audit)));
+  await browser.close();
+  server.close();
+}
