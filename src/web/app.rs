@@ -10,7 +10,7 @@ use web_sys::Element;
 use super::events::{self, Listener};
 use super::state::{request_frame, Drawing, Frame, MountOptions, PendingJob, State};
 use super::status::{self, UpdateTimes};
-use super::{dom, figures, lessons, share, sync, tune, views, warmup};
+use super::{dom, figures, share, sync, tune, views, warmup};
 use crate::core::analysis::Analysis;
 use crate::core::scenario::Scenario;
 use crate::error::FieldError;
@@ -118,7 +118,6 @@ pub fn mount_with(
     }
 
     let listeners = events::listen(&state, &frame, root, options)?;
-    lessons::load(root);
     run_update(&state);
     warmup::schedule(root.clone(), initial, 0);
     Ok(App {

@@ -1,4 +1,4 @@
-//! The lessons panel: fetches `lessons/index.json` and each lesson file at run time (relative URLs,
+//! The lessons panel: fetches `lessons/index.json` and each lesson file when the panel first opens (relative URLs,
 //! so the page works from any sub-path), shows them ([`crate::present::lessons`] makes the markup),
 //! and wires "Set up this lesson" (its permalink fragment, one history entry, and its view) and "Show
 //! the answer" (the lesson's figures read from the current analysis, refreshed on every update).
@@ -21,6 +21,8 @@ use crate::present::permalink;
 thread_local! {
     /// The lessons read so far (the page has one lessons panel).
     static LESSONS: RefCell<Vec<Lesson>> = const { RefCell::new(Vec::new()) };
+    /// Whether the lessons were asked for (they are fetched when the panel first opens).
+    static REQUESTED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
 async fn fetch_text(url: &str) -> Result<String, String> {
@@ -40,8 +42,11 @@ async fn fetch_text(url: &str) -> Result<String, String> {
         .ok_or_else(|| format!("{url}: not text"))
 }
 
-/// Starts loading the lessons into the panel of `root`.
+/// Starts loading the lessons into the panel of `root` (once).
 pub(super) fn load(root: &Element) {
+    if REQUESTED.with(|r| r.replace(true)) {
+        return;
+    }
     let root = root.clone();
     wasm_bindgen_futures::spawn_local(async move {
         let mut problems = Vec::new();
@@ -91,6 +96,7 @@ fn toggle_panel(root: &Element) {
     };
     let open = panel.has_attribute("hidden");
     if open {
+        load(root);
         let _ = panel.remove_attribute("hidden");
     } else {
         let _ = panel.set_attribute("hidden", "");

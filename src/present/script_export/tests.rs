@@ -17,8 +17,10 @@ fn the_python_script_carries_the_whole_config_and_no_placeholder() {
 
 #[test]
 fn a_random_road_is_written_sample_by_sample() {
-    let mut s = Scenario::default();
-    s.noise = Some(Noise::default());
+    let s = Scenario {
+        noise: Some(Noise::default()),
+        ..Scenario::default()
+    };
     let py = script(&s, ScriptFormat::Python).unwrap();
     let zr = road::samples(&s);
     let start = py.find("ROAD_SAMPLES = [").unwrap() + "ROAD_SAMPLES = ".len();
@@ -28,7 +30,7 @@ fn a_random_road_is_written_sample_by_sample() {
     let m = script(&s, ScriptFormat::Matlab).unwrap();
     assert!(!m.contains("@@"));
     assert!(m.contains("lqr(a_nom, bf_nom"));
-    assert_eq!(m.matches(" ...\n").count() >= zr.len() / 8, true);
+    assert!(m.matches(" ...\n").count() >= zr.len() / 8);
 }
 
 #[test]
