@@ -260,7 +260,7 @@ pub fn panel(a: &Analysis) -> String {
         ""
     };
     format!(
-        "<h3>Benchmark: {title}</h3><table class=\"bench\"><thead><tr><th scope=\"col\">figure</th><th scope=\"col\">ours</th><th scope=\"col\">published</th></tr></thead><tbody>{rows}</tbody></table>{spec}{damping_note}",
+        "<h2>Benchmark: {title}</h2><table class=\"bench\"><thead><tr><th scope=\"col\">figure</th><th scope=\"col\">ours</th><th scope=\"col\">published</th></tr></thead><tbody>{rows}</tbody></table>{spec}{damping_note}",
         title = r.title
     )
 }

@@ -128,7 +128,7 @@ pub fn panel(a: &Analysis, tuned: Option<f64>) -> String {
         Weighting::Output => "the LQR's output limits",
     };
     let mut h = format!(
-        "<h3>Cost on a random road — class {} at {} km/h, J in {weighting} (log scale)</h3><table class=\"cost-bars\"><tbody>",
+        "<h2>Cost on a random road — class {} at {} km/h, J in {weighting} (log scale)</h2><table class=\"cost-bars\"><tbody>",
         a.scenario.road.class.key(),
         sig(a.scenario.road.speed_kmh, 3)
     );
