@@ -58,9 +58,9 @@ pub fn parse_index(text: &str) -> Result<Vec<String>, String> {
 
 /// Reads one lesson file; the message names the file and the key.
 pub fn parse(name: &str, text: &str) -> Result<Lesson, String> {
-    let de = &mut serde_json::Deserializer::from_str(text);
-    let lesson: Lesson = serde_path_to_error::deserialize(de)
-        .map_err(|e| format!("lessons/{name}: {}: {}", e.path(), e.inner()))?;
+    // serde_json's own messages name an unknown or missing key, and the line and column of a bad
+    // value (serde_path_to_error would name its path too, at a cost in the wasm).
+    let lesson: Lesson = serde_json::from_str(text).map_err(|e| format!("lessons/{name}: {e}"))?;
     let problems = check(&lesson);
     if problems.is_empty() {
         Ok(lesson)
@@ -187,9 +187,11 @@ mod tests {
         assert!(p.contains("cinema"), "{p}");
         let e = parse("x.json", r#"{"title": "t", "text": [], "fragment": 3}"#).unwrap_err();
         assert!(
-            e.contains("lessons/x.json") && e.contains("fragment"),
+            e.contains("lessons/x.json") && e.contains("line 1 column"),
             "{e}"
         );
+        let e = parse("x.json", r#"{"title": "t", "text": []}"#).unwrap_err();
+        assert!(e.contains("fragment"), "{e}");
         let e = parse("x.json", r#"{"title": "t", "bogus": 1}"#).unwrap_err();
         assert!(e.contains("bogus"), "{e}");
         assert!(parse("x.json", "not json").is_err());

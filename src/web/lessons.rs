@@ -25,7 +25,8 @@ thread_local! {
     static REQUESTED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
-async fn fetch_text(url: &str) -> Result<String, String> {
+/// The text of the file at `url` (relative to the page).
+pub(super) async fn fetch_text(url: &str) -> Result<String, String> {
     let win = dom::window().map_err(|_| "no window".to_string())?;
     let resp = JsFuture::from(win.fetch_with_str(url))
         .await

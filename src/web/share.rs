@@ -196,13 +196,23 @@ pub(super) fn on_action(st: &Rc<RefCell<State>>, ev: &Event) {
         "script-python" | "script-matlab" => {
             let f = ScriptFormat::from_key(action.trim_start_matches("script-"))
                 .unwrap_or(ScriptFormat::Python);
-            match script_export::script(&scenario, f) {
-                Ok(text) => download(f.file_name(), f.mime(), &text),
-                Err(e) => {
-                    show_errors(&root, &[FieldError::from(e)]);
-                    Ok(())
+            // The template is a file next to the page (not compiled in): fetch it, then download.
+            let root = root.clone();
+            wasm_bindgen_futures::spawn_local(async move {
+                let made = super::lessons::fetch_text(f.template_name())
+                    .await
+                    .map_err(|e| FieldError::new(f.template_name(), e))
+                    .and_then(|t| {
+                        script_export::script_from(&t, &scenario, f).map_err(FieldError::from)
+                    });
+                match made {
+                    Ok(text) => {
+                        let _ = download(f.file_name(), f.mime(), &text);
+                    }
+                    Err(e) => show_errors(&root, &[e]),
                 }
-            }
+            });
+            Ok(())
         }
         "png" => {
             for id in CanvasId::PNG {

@@ -2,10 +2,9 @@
 
 use crate::present::format::round_trip;
 
-const TEMPLATE: &str = include_str!("template.m");
-
-/// The script for the config text `json` (with every key) and, for a random road, its samples.
-pub fn script(json: &str, samples: Option<&[f64]>) -> String {
+/// The script from `template` for the config text `json` (with every key) and, for a random road,
+/// its samples.
+pub fn script(template: &str, json: &str, samples: Option<&[f64]>) -> String {
     // The config as a cell array of char rows, one per JSON line (a quote doubled).
     let lines: Vec<String> = json
         .lines()
@@ -26,7 +25,7 @@ pub fn script(json: &str, samples: Option<&[f64]>) -> String {
             out
         }
     };
-    TEMPLATE
+    template
         .replace("@@SCENARIO@@", &lines.join(", ...\n"))
         .replace("@@ROAD_SAMPLES@@", &road)
 }

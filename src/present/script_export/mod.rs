@@ -4,6 +4,10 @@
 //! `sprung export --format python|matlab` and the page's two buttons write them;
 //! `scripts/export-check.sh` runs the Python one and compares it with `sprung metrics`.
 //!
+//! The templates (`template.py`, `template.m`) are compiled into the CLI; the page fetches them at run
+//! time (Trunk copies them next to the page) and never calls [`script`], so the wasm does not carry
+//! them.
+//!
 //! The scenario goes into the script as its config JSON (every key written out), so the script reads
 //! the same values the crate does. A deterministic road (bump, step) is rebuilt from its formula; a
 //! random one (ISO 8608, or white noise on) is written out sample by sample.
@@ -45,6 +49,23 @@ impl ScriptFormat {
         }
     }
 
+    /// The template's file name (next to the page; in this folder for the CLI).
+    pub fn template_name(self) -> &'static str {
+        match self {
+            ScriptFormat::Python => "template.py",
+            ScriptFormat::Matlab => "template.m",
+        }
+    }
+
+    /// The template compiled in (the CLI and the tests use it; the page fetches the file instead, so
+    /// the linker leaves it out of the wasm).
+    pub fn template(self) -> &'static str {
+        match self {
+            ScriptFormat::Python => include_str!("template.py"),
+            ScriptFormat::Matlab => include_str!("template.m"),
+        }
+    }
+
     /// The download's MIME type.
     pub fn mime(self) -> &'static str {
         match self {
@@ -59,9 +80,21 @@ fn random_road(s: &Scenario) -> Option<Vec<f64>> {
     (s.road.kind == RoadKind::Iso8608 || s.noise.is_some()).then(|| road::samples(s))
 }
 
-/// The cross-check script of `s` in format `f`. The scenario is validated first (an error names the
-/// key), so a script is only written for a scenario `sprung metrics` accepts.
+/// The cross-check script of `s` in format `f` from the compiled-in template (the CLI's).
 pub fn script(s: &Scenario, f: ScriptFormat) -> Result<String> {
+    script_from(f.template(), s, f)
+}
+
+/// The cross-check script of `s` in format `f` from `template`. The scenario is validated first (an
+/// error names the key), so a script is only written for a scenario `sprung metrics` accepts; a
+/// template without its two placeholders is an error too.
+pub fn script_from(template: &str, s: &Scenario, f: ScriptFormat) -> Result<String> {
+    if !template.contains("@@SCENARIO@@") || !template.contains("@@ROAD_SAMPLES@@") {
+        return Err(Error::Parse {
+            field: f.template_name().into(),
+            message: "is not a cross-check template (a placeholder is missing)".into(),
+        });
+    }
     s.validate()?;
     if s.steps() > crate::core::scenario::MAX_STEPS {
         return Err(Error::Parse {
@@ -72,8 +105,8 @@ pub fn script(s: &Scenario, f: ScriptFormat) -> Result<String> {
     let json = s.to_json_pretty();
     let samples = random_road(s);
     Ok(match f {
-        ScriptFormat::Python => python::script(&json, samples.as_deref()),
-        ScriptFormat::Matlab => matlab::script(&json, samples.as_deref()),
+        ScriptFormat::Python => python::script(template, &json, samples.as_deref()),
+        ScriptFormat::Matlab => matlab::script(template, &json, samples.as_deref()),
     })
 }
 

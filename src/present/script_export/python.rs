@@ -2,10 +2,9 @@
 
 use crate::present::format::round_trip;
 
-const TEMPLATE: &str = include_str!("template.py");
-
-/// The script for the config text `json` (with every key) and, for a random road, its samples.
-pub fn script(json: &str, samples: Option<&[f64]>) -> String {
+/// The script from `template` for the config text `json` (with every key) and, for a random road,
+/// its samples.
+pub fn script(template: &str, json: &str, samples: Option<&[f64]>) -> String {
     let road = match samples {
         None => "None".to_string(),
         Some(z) => {
@@ -21,7 +20,7 @@ pub fn script(json: &str, samples: Option<&[f64]>) -> String {
             out
         }
     };
-    TEMPLATE
+    template
         .replace("@@SCENARIO@@", json.trim_end())
         .replace("@@ROAD_SAMPLES@@", &road)
 }

@@ -43,4 +43,8 @@ fn a_bad_scenario_gets_no_script_and_the_error_names_the_key() {
         .contains("vehicle.sprung_mass"));
     assert_eq!(ScriptFormat::from_key("python"), Some(ScriptFormat::Python));
     assert_eq!(ScriptFormat::from_key("octave"), None);
+    let e = script_from("print(1)", &Scenario::default(), ScriptFormat::Python).unwrap_err();
+    assert!(crate::error::FieldError::from(e)
+        .message
+        .contains("template.py"));
 }
