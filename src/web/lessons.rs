@@ -8,7 +8,7 @@ use std::rc::Rc;
 
 use wasm_bindgen::JsCast;
 use wasm_bindgen_futures::JsFuture;
-use web_sys::{Element, HtmlElement, Response};
+use web_sys::{Element, Response};
 
 use super::dom::{self, query, query_all};
 use super::state::{load_scenario, State};
@@ -17,6 +17,7 @@ use crate::present::element_ids::ElementId;
 use crate::present::format::html_escape;
 use crate::present::lessons::{self, Lesson};
 use crate::present::permalink;
+use crate::present::view_model::View;
 
 thread_local! {
     /// The lessons read so far (the page has one lessons panel).
@@ -131,11 +132,11 @@ pub(super) fn on_click(st: &Rc<RefCell<State>>, target: &Element) -> bool {
             return true;
         };
         load_scenario(st, permalink::decode(&lesson.fragment).scenario, true);
-        if let Some(view) = &lesson.view {
-            let tab = query(&root, &format!(".view-tabs [data-view={}]", view));
-            if let Some(tab) = tab.and_then(|t| t.dyn_into::<HtmlElement>().ok()) {
-                tab.click();
-            }
+        // Switch the view directly (a synthetic click on the tab would re-enter this listener).
+        if let Some(v) = lesson.view.as_deref().and_then(View::from_key) {
+            let mut s = st.borrow_mut();
+            let s = &mut *s;
+            super::views::show(&root, &mut s.views, v);
         }
         return true;
     }
