@@ -5,7 +5,7 @@
 use crate::core::analysis::Analysis;
 use crate::core::freq;
 use crate::core::poles::Stability;
-use crate::core::Suspension;
+use crate::core::{Output, Suspension};
 use crate::present::chart_ids::CanvasId;
 use crate::present::format::sig;
 use crate::present::view_model::invariant_point;
@@ -37,7 +37,13 @@ pub fn summary(c: CanvasId, a: &Analysis) -> String {
                 format!("{}{tag} {} {}{at}", s.label(), sig(m.peak, 3), o.unit())
             })
             .collect();
-        return format!("peak {}: {}.", o.label().to_lowercase(), parts.join("; "));
+        // Lower case by hand: str::to_lowercase would bring Unicode's case tables into the wasm.
+        let what = match o {
+            Output::Travel => "suspension travel",
+            Output::BodyAccel => "body acceleration",
+            _ => "body displacement",
+        };
+        return format!("peak {what}: {}.", parts.join("; "));
     }
     match c {
         CanvasId::Poles => {
@@ -141,7 +147,6 @@ pub fn summary(c: CanvasId, a: &Analysis) -> String {
 mod tests {
     use super::*;
     use crate::core::scenario::{Preset, Scenario};
-    use crate::core::Output;
 
     #[test]
     fn the_travel_summary_names_each_peak_and_its_time() {

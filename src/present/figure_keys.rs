@@ -90,9 +90,32 @@ pub fn all_keys() -> Vec<String> {
     keys
 }
 
-/// Whether `key` names a figure.
+/// Whether `key` names a figure (one of [`all_keys`], checked by its parts).
 pub fn exists(key: &str) -> bool {
-    all_keys().iter().any(|k| k == key)
+    let parts: Vec<&str> = key.split('.').collect();
+    let s_ok = |k: &str| suspension(k).is_some();
+    match parts.as_slice() {
+        ["metrics", s, o, m] => {
+            s_ok(s)
+                && Output::from_key(o).is_some_and(|o| Output::PAPER.contains(&o))
+                && METRICS.iter().any(|(k, _)| k == m)
+        }
+        ["extremes", s, k] => s_ok(s) && EXTREMES.iter().any(|(e, ..)| e == k),
+        ["comfort", s, k] => s_ok(s) && COMFORT.iter().any(|(e, ..)| e == k),
+        ["rms", s, k] => s_ok(s) && RMS.iter().any(|(e, ..)| e == k),
+        ["poles", s, k] => s_ok(s) && POLES.iter().any(|(e, ..)| e == k),
+        ["efficiency", s] | ["invariant", "gain", s] => s_ok(s),
+        ["bound"]
+        | ["invariant", "f_hz" | "predicted"]
+        | ["modes", "body_hz" | "wheel_hop_hz"]
+        | ["plant", "sprung_mass"] => true,
+        _ => false,
+    }
+}
+
+/// "<suspension>: <label>".
+fn named(s: Suspension, label: &str) -> String {
+    [s.label(), ": ", label].concat()
 }
 
 fn suspension(key: &str) -> Option<Suspension> {
@@ -138,7 +161,7 @@ pub fn figure(a: &Analysis, key: &str) -> Option<Figure> {
                 "max_tyre_defl" => e.max_tyre_defl,
                 _ => e.rms_body_accel,
             };
-            Some(made(format!("{}: {label}", s.label()), Ok(v), unit))
+            Some(made(named(s, label), Ok(v), unit))
         }
         ["comfort", s, k] => {
             let s = suspension(s)?;
@@ -149,7 +172,7 @@ pub fn figure(a: &Analysis, key: &str) -> Option<Figure> {
                 "dynamic_tyre_load" => c.dynamic_tyre_load,
                 _ => c.working_space,
             };
-            Some(made(format!("{}: {label}", s.label()), Ok(v), unit))
+            Some(made(named(s, label), Ok(v), unit))
         }
         ["rms", s, k] => {
             let s = suspension(s)?;
@@ -166,7 +189,7 @@ pub fn figure(a: &Analysis, key: &str) -> Option<Figure> {
                     _ => f.lqr_cost,
                 })
                 .map_err(|_| "unstable: no stationary figures".to_string());
-            Some(made(format!("{}: {label}", s.label()), v, unit))
+            Some(made(named(s, label), v, unit))
         }
         ["poles", s, k] => {
             let s = suspension(s)?;
@@ -185,7 +208,7 @@ pub fn figure(a: &Analysis, key: &str) -> Option<Figure> {
                     .min_by(f64::total_cmp)
                     .ok_or_else(|| "no poles".to_string()),
             };
-            Some(made(format!("{}: {label}", s.label()), v, unit))
+            Some(made(named(s, label), v, unit))
         }
         ["efficiency", s] => {
             let s = suspension(s)?;
@@ -266,7 +289,16 @@ mod tests {
         let keys = all_keys();
         assert_eq!(keys.len(), 3 * (3 * 4 + 4 + 3 + 5 + 3 + 2) + 6);
         for k in &keys {
-            assert!(figure(&a, k).is_some(), "{k}");
+            assert!(figure(&a, k).is_some() && exists(k), "{k}");
+        }
+        // exists() agrees with the list on near misses too.
+        for k in [
+            "metrics.lqr.tyre_defl.peak",
+            "invariant.gain",
+            "modes.hop_hz",
+            "plant",
+        ] {
+            assert!(!exists(k) && figure(&a, k).is_none(), "{k}");
         }
         for bad in [
             "",

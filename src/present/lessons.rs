@@ -44,7 +44,7 @@ pub fn parse_index(text: &str) -> Result<Vec<String>, String> {
     for n in &names {
         let ok = n.ends_with(".json")
             && !n.contains('/')
-            && !n.contains("..")
+            && !n.as_bytes().windows(2).any(|w| w == b"..")
             && n.chars()
                 .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
         if !ok {

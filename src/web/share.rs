@@ -194,7 +194,7 @@ pub(super) fn on_action(st: &Rc<RefCell<State>>, ev: &Event) {
             }
         }
         "script-python" | "script-matlab" => {
-            let f = ScriptFormat::from_key(action.trim_start_matches("script-"))
+            let f = ScriptFormat::from_key(action.strip_prefix("script-").unwrap_or_default())
                 .unwrap_or(ScriptFormat::Python);
             // The template is a file next to the page (not compiled in): fetch it, then download.
             let root = root.clone();

@@ -7,7 +7,8 @@ use crate::present::format::round_trip;
 pub fn script(template: &str, json: &str, samples: Option<&[f64]>) -> String {
     // The config as a cell array of char rows, one per JSON line (a quote doubled).
     let lines: Vec<String> = json
-        .lines()
+        .trim_end()
+        .split('\n')
         .map(|l| format!("    '{}'", l.replace('\'', "''")))
         .collect();
     let road = match samples {
@@ -25,7 +26,5 @@ pub fn script(template: &str, json: &str, samples: Option<&[f64]>) -> String {
             out
         }
     };
-    template
-        .replace("@@SCENARIO@@", &lines.join(", ...\n"))
-        .replace("@@ROAD_SAMPLES@@", &road)
+    super::fill_both(template, &lines.join(", ...\n"), &road)
 }

@@ -75,6 +75,32 @@ impl ScriptFormat {
     }
 }
 
+/// The placeholder of the config JSON in a template.
+const SCENARIO_SLOT: &str = "@@SCENARIO@@";
+/// The placeholder of the road samples.
+const ROAD_SLOT: &str = "@@ROAD_SAMPLES@@";
+
+/// The first position of `needle` in `hay` (a plain byte scan: the page's wasm then needs no
+/// two-way string searcher for two placeholders).
+fn find(hay: &str, needle: &str) -> Option<usize> {
+    hay.as_bytes()
+        .windows(needle.len())
+        .position(|w| w == needle.as_bytes())
+}
+
+/// `template` with its first `slot` replaced by `value`.
+fn fill(template: &str, slot: &str, value: &str) -> String {
+    match find(template, slot) {
+        Some(i) => [&template[..i], value, &template[i + slot.len()..]].concat(),
+        None => template.to_string(),
+    }
+}
+
+/// The template with both placeholders filled.
+fn fill_both(template: &str, scenario: &str, road: &str) -> String {
+    fill(&fill(template, SCENARIO_SLOT, scenario), ROAD_SLOT, road)
+}
+
 /// The road samples the script must carry: `None` for a road its formula rebuilds.
 fn random_road(s: &Scenario) -> Option<Vec<f64>> {
     (s.road.kind == RoadKind::Iso8608 || s.noise.is_some()).then(|| road::samples(s))
@@ -89,7 +115,7 @@ pub fn script(s: &Scenario, f: ScriptFormat) -> Result<String> {
 /// error names the key), so a script is only written for a scenario `sprung metrics` accepts; a
 /// template without its two placeholders is an error too.
 pub fn script_from(template: &str, s: &Scenario, f: ScriptFormat) -> Result<String> {
-    if !template.contains("@@SCENARIO@@") || !template.contains("@@ROAD_SAMPLES@@") {
+    if find(template, SCENARIO_SLOT).is_none() || find(template, ROAD_SLOT).is_none() {
         return Err(Error::Parse {
             field: f.template_name().into(),
             message: "is not a cross-check template (a placeholder is missing)".into(),

@@ -20,7 +20,5 @@ pub fn script(template: &str, json: &str, samples: Option<&[f64]>) -> String {
             out
         }
     };
-    template
-        .replace("@@SCENARIO@@", json.trim_end())
-        .replace("@@ROAD_SAMPLES@@", &road)
+    super::fill_both(template, json.trim_end(), &road)
 }
