@@ -6,16 +6,17 @@
 //!
 //! The markup here is pure; the page (`web::lessons`) fetches the files and wires the buttons.
 
+use serde::Deserialize;
+
 use crate::core::analysis::Analysis;
 use crate::present::figure_keys;
 use crate::present::format::html_escape;
-use crate::present::lesson_file::{read_list, read_object, Value};
 use crate::present::permalink;
 use crate::present::view_model::View;
 
-/// One lesson file (read by [`parse`]: `view` and `hint` may be left out, every other key is needed,
-/// and an unknown key is an error).
-#[derive(Debug, Clone, PartialEq)]
+/// One lesson file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Lesson {
     pub title: String,
     /// A few sentences, one paragraph each.
@@ -23,11 +24,13 @@ pub struct Lesson {
     /// The permalink fragment (without `#`) that sets the lesson's scenario, e.g. `v=1&road.kind=step`.
     pub fragment: String,
     /// The view to show, a tab key (`time`, `freq`, `robust`, `anim`, `tradeoff`); default: unchanged.
+    #[serde(default)]
     pub view: Option<String>,
     pub question: String,
     /// The figures that answer the question, as figure keys.
     pub figures: Vec<String>,
     /// What to look for in those figures (words, no numbers: the numbers are live).
+    #[serde(default)]
     pub hint: String,
 }
 
@@ -36,7 +39,8 @@ pub const INDEX: &str = "lessons/index.json";
 
 /// Reads the index (a JSON array of file names relative to `lessons/`).
 pub fn parse_index(text: &str) -> Result<Vec<String>, String> {
-    let names = read_list(text).map_err(|e| format!("lessons/index.json: {e}"))?;
+    let names: Vec<String> =
+        serde_json::from_str(text).map_err(|e| format!("lessons/index.json: {e}"))?;
     for n in &names {
         let ok = n.ends_with(".json")
             && !n.contains('/')
@@ -54,52 +58,14 @@ pub fn parse_index(text: &str) -> Result<Vec<String>, String> {
 
 /// Reads one lesson file; the message names the file and the key.
 pub fn parse(name: &str, text: &str) -> Result<Lesson, String> {
-    let lesson = from_fields(text).map_err(|e| format!("lessons/{name}: {e}"))?;
+    // serde_json's own messages name an unknown or missing key, and the line and column of a bad
+    // value (serde_path_to_error would name its path too, at a cost in the wasm).
+    let lesson: Lesson = serde_json::from_str(text).map_err(|e| format!("lessons/{name}: {e}"))?;
     let problems = check(&lesson);
     if problems.is_empty() {
         Ok(lesson)
     } else {
         Err(format!("lessons/{name}: {}", problems.join("; ")))
-    }
-}
-
-/// The lesson of a file's text; a message names the key.
-fn from_fields(text: &str) -> Result<Lesson, String> {
-    let mut fields = read_object(text)?;
-    let mut take = |key: &str| {
-        fields
-            .iter()
-            .position(|(k, _)| k == key)
-            .map(|i| fields.remove(i).1)
-    };
-    let text_of = |key: &str, v: Option<Value>| match v {
-        Some(Value::Text(t)) => Ok(t),
-        None => Err(format!("missing key '{key}'")),
-        Some(_) => Err(format!("{key}: expected a string")),
-    };
-    let list_of = |key: &str, v: Option<Value>| match v {
-        Some(Value::List(l)) => Ok(l),
-        None => Err(format!("missing key '{key}'")),
-        Some(_) => Err(format!("{key}: expected a list of strings")),
-    };
-    let lesson = Lesson {
-        title: text_of("title", take("title"))?,
-        text: list_of("text", take("text"))?,
-        fragment: text_of("fragment", take("fragment"))?,
-        view: match take("view") {
-            None | Some(Value::Null) => None,
-            v => Some(text_of("view", v)?),
-        },
-        question: text_of("question", take("question"))?,
-        figures: list_of("figures", take("figures"))?,
-        hint: match take("hint") {
-            None | Some(Value::Null) => String::new(),
-            v => text_of("hint", v)?,
-        },
-    };
-    match fields.first() {
-        Some((k, _)) => Err(format!("unknown key '{k}'")),
-        None => Ok(lesson),
     }
 }
 
@@ -221,7 +187,7 @@ mod tests {
         assert!(p.contains("cinema"), "{p}");
         let e = parse("x.json", r#"{"title": "t", "text": [], "fragment": 3}"#).unwrap_err();
         assert!(
-            e.contains("lessons/x.json") && e.contains("fragment: expected a string"),
+            e.contains("lessons/x.json") && e.contains("line 1 column"),
             "{e}"
         );
         let e = parse("x.json", r#"{"title": "t", "text": []}"#).unwrap_err();

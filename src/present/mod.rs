@@ -14,7 +14,6 @@ pub mod export;
 pub mod figure_keys;
 pub mod figures;
 pub mod format;
-pub mod lesson_file;
 pub mod lessons;
 pub mod markup;
 pub mod permalink;
