@@ -10,8 +10,9 @@ export PATH="$HOME/.cargo/bin:$PATH"
 cli=target/release/sprung
 [ "${1:-}" = "--cli" ] && cli=$2
 venv=target/export-venv
-if ! python3 -m venv --help >/dev/null 2>&1; then
-  echo "export-check: SKIPPED: python3 -m venv is not available on this machine" >&2
+# `python3 -m venv` needs the venv module and ensurepip (Debian's python3-venv package).
+if ! command -v python3 >/dev/null 2>&1 || ! python3 -c 'import venv, ensurepip' >/dev/null 2>&1; then
+  echo "export-check: SKIPPED: python3 -m venv is not available on this machine (install python3-venv)" >&2
   exit 0
 fi
 if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import control, numpy, scipy; assert control.__version__.startswith("0.10.")' 2>/dev/null; then

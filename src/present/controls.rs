@@ -545,9 +545,10 @@ pub fn coarse_step(value: f64, min: f64, max: f64, step: f64, sign: f64) -> f64 
 mod tests {
     #[test]
     fn a_coarse_step_is_a_twentieth_of_the_range_in_whole_steps() {
-        // A log slider over 14.5 decades in steps of 0.01: 0.72 decades (72 steps of 0.01).
+        // A log slider over 14.5 decades in steps of 0.01: 14.5 / 20 = 0.725 decades, rounded to 73
+        // whole steps of 0.01.
         let v = super::coarse_step(10.0, -2.5, 12.0, 0.01, 1.0);
-        assert!((v - 10.725).abs() < 1e-9, "{v}");
+        assert!((v - 10.73).abs() < 1e-9, "{v}");
         assert_eq!(super::coarse_step(11.9, -2.5, 12.0, 0.01, 1.0), 12.0);
         assert_eq!(super::coarse_step(0.0, 0.0, 1.0, 0.5, -1.0), 0.0);
         assert_eq!(super::coarse_step(0.0, 0.0, 1.0, 0.5, 1.0), 0.5);

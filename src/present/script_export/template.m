@@ -128,12 +128,13 @@ end
 end
 
 function f = step_figures(t, y, t0, band, dt)
-% As sprung's tests/data/REFERENCE.md defines them; [] (null) where a figure does not exist.
+% As sprung's tests/data/REFERENCE.md defines them; NaN (null in jsonencode) where a figure does not
+% exist.
 i0 = max(1, find(t < t0 - 1e-9 * dt, 1, 'last'));
 if isempty(i0), i0 = 1; end
 y0 = y(i0); yf = y(end);
 [max_dev, ip] = max(abs(y(i0:end) - y0));
-f = struct('rise_time', [], 'peak', y0, 'settling_time', [], 'peak_time', []);
+f = struct('rise_time', NaN, 'peak', y0, 'settling_time', NaN, 'peak_time', NaN);
 if ~(max_dev > 0 && isfinite(max_dev)), return; end
 ip = ip + i0 - 1;
 if abs(yf - y0) >= 0.1 * max_dev, ref = yf; scale = abs(yf - y0); else, ref = y0; scale = max_dev; end
