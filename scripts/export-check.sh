@@ -57,4 +57,36 @@ PY
   fi
   worst=$(awk -v a="$worst" -v b="$d" 'BEGIN { print (b > a) ? b : a }')
 done
+# The MATLAB script too, when GNU Octave and its control package are installed (not on CI: it is
+# optional, e.g. `apt-get install octave octave-control`).
+if command -v octave >/dev/null 2>&1 && octave --no-gui --quiet --eval 'pkg load control' >/dev/null 2>&1; then
+  for cfg in tests/export/*.json; do
+    name=$(basename "$cfg" .json)
+    mkdir -p "$out/$name-m"
+    "$cli" export --format matlab --config "$cfg" >"$out/$name-m/sprung_crosscheck.m"
+    (cd "$out/$name-m" && octave --no-gui --quiet --eval 'pkg load control; sprung_crosscheck()' 2>/dev/null) >"$out/$name.octave.json"
+    diff=$("$venv/bin/python" - "$out/$name.sprung.json" "$out/$name.octave.json" <<'PY'
+import json, sys
+ours, theirs = (json.load(open(f)) for f in sys.argv[1:3])
+worst = 0.0
+for s in ("passive", "pid", "lqr"):
+    for o in ("travel", "body_accel", "body_disp"):
+        for k in ("rise_time", "peak", "settling_time", "peak_time"):
+            a, b = ours[s][o][k], theirs[s][o][k]
+            if (a is None) != (b is None):
+                print("inf"); sys.exit(0)
+            if a is not None and a != b:
+                worst = max(worst, abs(a - b) / max(abs(a), abs(b)))
+print(f"{worst:.3e}")
+PY
+)
+    echo "export-check: $name: the MATLAB script in Octave: worst relative difference $diff" >&2
+    if [ "$diff" = inf ] || awk -v d="$diff" 'BEGIN { exit !(d > 1e-6) }'; then
+      echo "export-check: FAIL: the MATLAB script ($name, Octave) differs from sprung metrics by more than 1e-6" >&2
+      exit 1
+    fi
+  done
+else
+  echo "export-check: the MATLAB script is not run: no GNU Octave with its control package here" >&2
+fi
 echo "export-check: ok, python-control $("$venv/bin/python" -c 'import control; print(control.__version__)') reproduces sprung metrics on $(ls tests/export/*.json | wc -l) configs; worst relative difference $worst" >&2
