@@ -90,6 +90,7 @@ pub fn mount_with(
 ) -> Result<App, JsError> {
     root.set_inner_html(&markup::shell());
     root.class_list().add_1("sprung-app").map_err(dom::js_err)?;
+    super::modes::set_present(root, super::modes::is_present());
     let state = Rc::new(RefCell::new(State::new(root, initial.clone(), options)));
     share::install_url_writer(&state);
     sync::write_controls(root, &initial);
