@@ -232,6 +232,7 @@ impl From<ScenarioRepr> for Scenario {
         }
     }
 }
+use super::validate::{finite, non_negative, positive};
 use crate::error::{Error, Result};
 
 /// The largest time constant accepted, s (a slower actuator does nothing in any window we simulate).
@@ -278,26 +279,8 @@ impl Scenario {
 
     /// Checks the hardware keys (called by [`Scenario::validate`] after `dt` and `duration`).
     pub(super) fn validate_hardware(&self) -> Result<()> {
-        let mt = self.max_travel;
-        if !mt.is_finite() {
-            return Err(not_finite("vehicle.max_travel", mt));
-        }
-        if mt <= 0.0 {
-            return Err(Error::NotPositive {
-                field: "vehicle.max_travel".into(),
-                value: mt,
-            });
-        }
-        let ts = self.controller.sample_time;
-        if !ts.is_finite() {
-            return Err(not_finite("controller.sample_time", ts));
-        }
-        if ts < 0.0 {
-            return Err(Error::Negative {
-                field: "controller.sample_time".into(),
-                value: ts,
-            });
-        }
+        positive("vehicle.max_travel", self.max_travel)?;
+        let ts = non_negative("controller.sample_time", self.controller.sample_time)?;
         if ts > 0.0 {
             let m = ts / self.dt;
             let whole = m.round();
@@ -313,20 +296,9 @@ impl Scenario {
             }
         }
         if let Some(f) = self.actuator.max_force {
-            if !f.is_finite() {
-                return Err(not_finite("actuator.max_force", f));
-            }
-            if f <= 0.0 {
-                return Err(Error::NotPositive {
-                    field: "actuator.max_force".into(),
-                    value: f,
-                });
-            }
+            positive("actuator.max_force", f)?;
         }
-        let tau = self.actuator.time_constant;
-        if !tau.is_finite() {
-            return Err(not_finite("actuator.time_constant", tau));
-        }
+        let tau = finite("actuator.time_constant", self.actuator.time_constant)?;
         if tau != 0.0 && !(MIN_TIME_CONSTANT..=MAX_TIME_CONSTANT).contains(&tau) {
             return Err(Error::OutOfRange {
                 field: "actuator.time_constant".into(),
@@ -371,15 +343,7 @@ impl Scenario {
             ("sensors.body_accel_noise", self.sensors.body_accel_noise),
             ("sensors.travel_noise", self.sensors.travel_noise),
         ] {
-            if !v.is_finite() {
-                return Err(not_finite(key, v));
-            }
-            if v < 0.0 {
-                return Err(Error::Negative {
-                    field: key.into(),
-                    value: v,
-                });
-            }
+            non_negative(key, v)?;
             let (lo, hi) = NOISE_RANGE;
             if v > hi || (sensors_on && v < lo) {
                 return Err(Error::OutOfRange {
@@ -397,13 +361,6 @@ impl Scenario {
             }
         }
         Ok(())
-    }
-}
-
-fn not_finite(field: &str, value: f64) -> Error {
-    Error::NotFinite {
-        field: field.into(),
-        value,
     }
 }
 

@@ -3,7 +3,9 @@
 use super::{RoadKind, Scenario, Vehicle, CONFIG_VERSION, MAX_STEPS};
 use crate::error::{Error, Result};
 
-fn finite(field: &str, value: f64) -> Result<f64> {
+/// `value`, or the error naming `field` when it is not finite (as [`positive`] and [`non_negative`]:
+/// the one set of checks every section of the config is validated with).
+pub(super) fn finite(field: &str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
@@ -14,7 +16,7 @@ fn finite(field: &str, value: f64) -> Result<f64> {
     }
 }
 
-fn positive(field: &str, value: f64) -> Result<f64> {
+pub(super) fn positive(field: &str, value: f64) -> Result<f64> {
     finite(field, value)?;
     if value > 0.0 {
         Ok(value)
@@ -26,7 +28,7 @@ fn positive(field: &str, value: f64) -> Result<f64> {
     }
 }
 
-fn non_negative(field: &str, value: f64) -> Result<f64> {
+pub(super) fn non_negative(field: &str, value: f64) -> Result<f64> {
     finite(field, value)?;
     if value >= 0.0 {
         Ok(value)
