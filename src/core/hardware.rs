@@ -28,7 +28,7 @@ use crate::core::Suspension;
 use crate::error::Result;
 use crate::numeric::dare::{dare, dare_cross};
 use crate::numeric::discretise::discretise;
-use crate::numeric::eigen::{damping, eigenvalues};
+use crate::numeric::eigen::eigenvalues;
 
 /// The LQR designed by the DARE at the sample time.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -198,18 +198,7 @@ pub fn regulator_poles(s: &Scenario, k: &[f64; 4]) -> Result<Vec<[f64; 2]>> {
 pub fn sampled_pole_zero(cl: &ClosedLoop, sampled: &Sampled) -> Result<PoleZero> {
     let mut pz = poles::analyse(cl)?;
     let (s, radius) = sampled.discrete_poles()?;
-    pz.poles = s
-        .iter()
-        .map(|p| {
-            let (z, w) = damping(*p);
-            Pole {
-                re: p.re,
-                im: p.im,
-                damping_ratio: z,
-                natural_frequency: w,
-            }
-        })
-        .collect();
+    pz.poles = s.iter().map(|p| Pole::at(*p)).collect();
     pz.stability = if radius > 1.0 + 1e-9 {
         Stability::Unstable
     } else if radius >= 1.0 - 1e-9 {

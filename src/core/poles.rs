@@ -32,6 +32,19 @@ pub struct Pole {
     pub natural_frequency: f64,
 }
 
+impl Pole {
+    /// The pole at the eigenvalue `p`, with its damping ratio and natural frequency.
+    pub fn at(p: Complex<f64>) -> Pole {
+        let (damping_ratio, natural_frequency) = damping(p);
+        Pole {
+            re: p.re,
+            im: p.im,
+            damping_ratio,
+            natural_frequency,
+        }
+    }
+}
+
 /// A zero, and whether it sits on a pole.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Zero {
@@ -79,18 +92,7 @@ impl PoleZero {
 pub fn analyse(cl: &ClosedLoop) -> Result<PoleZero> {
     let ev = eigenvalues(&cl.a)?;
     let scale = ev.iter().map(|p| p.norm()).fold(1.0, f64::max);
-    let poles: Vec<Pole> = ev
-        .iter()
-        .map(|p| {
-            let (z, w) = damping(*p);
-            Pole {
-                re: p.re,
-                im: p.im,
-                damping_ratio: z,
-                natural_frequency: w,
-            }
-        })
-        .collect();
+    let poles: Vec<Pole> = ev.iter().map(|p| Pole::at(*p)).collect();
     // A pole within rounding of the axis counts as on it.
     let axis_tol = 1e-9 * scale;
     let stability = if poles.iter().any(|p| p.re > axis_tol) {
