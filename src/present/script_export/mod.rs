@@ -96,6 +96,21 @@ fn fill(template: &str, slot: &str, value: &str) -> String {
     }
 }
 
+/// `values` in brackets at full precision, `separator` between them and `line_break` after every
+/// eighth (the road samples of both scripts).
+fn number_list(values: &[f64], separator: &str, line_break: &str) -> String {
+    let mut out = String::with_capacity(values.len() * 24 + 2);
+    out.push('[');
+    for (k, v) in values.iter().enumerate() {
+        if k > 0 {
+            out.push_str(if k % 8 == 0 { line_break } else { separator });
+        }
+        out.push_str(&crate::present::format::round_trip(*v));
+    }
+    out.push(']');
+    out
+}
+
 /// The template with both placeholders filled.
 fn fill_both(template: &str, scenario: &str, road: &str) -> String {
     fill(&fill(template, SCENARIO_SLOT, scenario), ROAD_SLOT, road)
