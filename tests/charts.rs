@@ -521,8 +521,8 @@ fn a_diverging_suspension_does_not_take_over_the_axes() {
     let pid = Suspension::Pid.index();
     // Exponential growth to ~1e200, then infinity and NaN.
     let t = a.t.clone();
-    let y = &mut a.suspensions[pid].trace.signals[o.index()];
-    for (v, t) in y.iter_mut().zip(&t) {
+    let y = &mut std::sync::Arc::make_mut(&mut a.suspensions[pid].trace).signals[o.index()];
+    for (v, t) in y.iter_mut().zip(t.iter()) {
         *v = (92.0 * t).exp() * 1e-3;
     }
     let n = y.len();
@@ -540,7 +540,7 @@ fn a_diverging_suspension_does_not_take_over_the_axes() {
             hi = hi.max(*v);
         }
     }
-    for v in &a.road {
+    for v in a.road.iter() {
         lo = lo.min(*v);
         hi = hi.max(*v);
     }
@@ -707,11 +707,11 @@ fn quarter_car_body_moves_by_exaggerated_displacement() {
 
 fn zeroed(mut a: Analysis) -> Analysis {
     for s in &mut a.suspensions {
-        for sig in s.trace.signals.iter_mut() {
+        for sig in std::sync::Arc::make_mut(&mut s.trace).signals.iter_mut() {
             sig.iter_mut().for_each(|v| *v = 0.0);
         }
     }
-    a.road.iter_mut().for_each(|v| *v = 0.0);
+    a.road = vec![0.0; a.road.len()].into();
     a
 }
 
@@ -795,8 +795,8 @@ fn every_chart_survives_tiny_areas_and_flat_data() {
 #[test]
 fn an_empty_analysis_draws_empty_axes() {
     let mut a = paper();
-    a.t.clear();
-    a.road.clear();
+    a.t = Vec::new().into();
+    a.road = Vec::new().into();
     for s in &mut a.suspensions {
         s.trace = Default::default();
         s.pole_zero.poles.clear();

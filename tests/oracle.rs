@@ -305,8 +305,8 @@ fn check_trajectories(s: &Scenario, csv: &str) {
     let mut worst = Worst::default();
     for (col, name) in header.iter().enumerate() {
         let ours: Vec<f64> = match name.as_str() {
-            "t" => a.t.clone(),
-            "road" => a.road.clone(),
+            "t" => a.t.to_vec(),
+            "road" => a.road.to_vec(),
             _ => {
                 let (s, o) = name.split_once('_').unwrap();
                 let s = Suspension::ALL.into_iter().find(|x| x.key() == s).unwrap();

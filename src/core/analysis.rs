@@ -2,6 +2,8 @@
 //! keeps each stage's last result so that a change redoes only what depends on it: a road slider does not
 //! re-solve the LQR, a PID gain does not re-discretise the passive or LQR suspension.
 
+use std::sync::Arc;
+
 use serde::Serialize;
 
 use crate::core::closed_loop::{self, ClosedLoop};
@@ -25,10 +27,10 @@ use crate::error::{Error, Result};
 pub struct Analysis {
     pub scenario: Scenario,
     pub lqr: LqrDesign,
-    /// Sample times, s.
-    pub t: Vec<f64>,
-    /// Road displacement zr at each sample, m.
-    pub road: Vec<f64>,
+    /// Sample times, s (shared with the engine's cache and the next update's job, never copied).
+    pub t: Arc<[f64]>,
+    /// Road displacement zr at each sample, m (shared likewise).
+    pub road: Arc<[f64]>,
     /// Per suspension, in [`Suspension::ALL`] order.
     pub suspensions: Vec<SuspensionResult>,
     /// j_bound: the least random-road cost any controller of this plant can reach
@@ -44,7 +46,9 @@ pub struct Analysis {
 pub struct SuspensionResult {
     pub which: Suspension,
     pub closed_loop: ClosedLoop,
-    pub trace: Trace,
+    /// The five output signals (shared with the next update when it does not re-simulate this
+    /// suspension).
+    pub trace: Arc<Trace>,
     /// Per output, in [`Output::ALL`] order.
     pub metrics: Vec<StepMetrics>,
     pub extremes: Extremes,
@@ -61,7 +65,10 @@ pub struct SuspensionResult {
 impl Analysis {
     /// Runs the whole pipeline once, with no cache.
     pub fn run(s: &Scenario) -> Result<Analysis> {
-        Engine::default().update(s).cloned()
+        let mut engine = Engine::default();
+        let mut job = engine.begin(s)?;
+        while !engine.step(&mut job) {}
+        Ok(engine.commit(job))
     }
 
     pub fn get(&self, which: Suspension) -> &SuspensionResult {
@@ -136,6 +143,9 @@ struct RoadKey {
     dt: f64,
 }
 
+/// The sample times and road samples, and what they were made for.
+type RoadSlot = (RoadKey, Arc<[f64]>, Arc<[f64]>);
+
 /// j_bound, keyed by what it depends on: the plant, the road model and the LQR's weighting.
 type BoundSlot = (
     (Vehicle, RoadModel, LqrConfig),
@@ -170,10 +180,12 @@ pub struct Engine {
     lqr: Option<((Vehicle, LqrConfig), LqrDesign)>,
     /// j_bound and what it depends on (the plant, the road model, the weighting).
     bound: Option<BoundSlot>,
-    road: Option<(RoadKey, Vec<f64>, Vec<f64>)>,
+    road: Option<RoadSlot>,
     loops: [Option<LoopSlot>; 3],
     /// The hardware gains and what they were designed for.
     gains: Option<(GainsKey, Gains)>,
+    /// The Wk filter of the last dt.
+    wk: Option<WkFilter>,
     last: Option<Analysis>,
     /// What the last successful update recomputed.
     pub recomputed: Recomputed,
@@ -221,10 +233,10 @@ impl Engine {
             Some((k, t, zr)) if *k == road_key => (t.clone(), zr.clone()),
             _ => {
                 rec.road = true;
-                let t: Vec<f64> = (0..=s.steps())
+                let t: Arc<[f64]> = (0..=s.steps())
                     .map(|k| road::sample_time(k, s.dt))
                     .collect();
-                (t, road::samples(s))
+                (t, road::samples(s).into())
             }
         };
 
@@ -340,7 +352,12 @@ impl Engine {
                 }
             }
         }
-        let wk = WkFilter::new(s.dt)?;
+        // The Wk filter depends on dt alone: discretised once per dt.
+        let wk = match self.wk.take() {
+            Some(wk) if wk.dt() == s.dt => wk,
+            _ => WkFilter::new(s.dt)?,
+        };
+        self.wk = Some(wk.clone());
         let bound_key = (plant, road_model, s.lqr.clone());
         let bound = match &self.bound {
             Some((k, b)) if *k == bound_key => b.clone(),
@@ -391,9 +408,9 @@ impl Engine {
                     match &slot.sampled {
                         Some(sm) => {
                             let (trace, figures) = sm.run(&job.zr);
-                            (trace, Some(figures))
+                            (Arc::new(trace), Some(figures))
                         }
-                        None => (slot.discrete.run(&job.zr), None),
+                        None => (Arc::new(slot.discrete.run(&job.zr)), None),
                     }
                 }
             };
@@ -471,7 +488,14 @@ impl Engine {
     }
 
     /// Commits a finished job (running what is left of it first) and returns the new analysis.
-    pub fn finish(&mut self, mut job: Job) -> &Analysis {
+    pub fn finish(&mut self, job: Job) -> &Analysis {
+        let analysis = self.commit(job);
+        self.last.insert(analysis)
+    }
+
+    /// Runs what is left of `job`, keeps its stages' results for the next update and returns the new
+    /// analysis (which [`Engine::finish`] then keeps as the last one).
+    fn commit(&mut self, mut job: Job) -> Analysis {
         while !self.step(&mut job) {}
         let Job {
             scenario,
@@ -493,7 +517,7 @@ impl Engine {
             self.loops[i] = Some(slot);
         }
         self.recomputed = rec;
-        self.last.insert(Analysis {
+        Analysis {
             scenario,
             lqr,
             t,
@@ -501,7 +525,7 @@ impl Engine {
             suspensions: results,
             bound,
             hardware,
-        })
+        }
     }
 }
 
@@ -515,11 +539,11 @@ pub struct Job {
     lqr_key: (Vehicle, LqrConfig),
     lqr: LqrDesign,
     road_key: RoadKey,
-    t: Vec<f64>,
-    zr: Vec<f64>,
+    t: Arc<[f64]>,
+    zr: Arc<[f64]>,
     slots: Vec<LoopSlot>,
     wk: WkFilter,
-    traces: Vec<Option<Trace>>,
+    traces: Vec<Option<Arc<Trace>>>,
     comforts: Vec<Option<comfort::Comfort>>,
     results: Vec<SuspensionResult>,
     stage: usize,

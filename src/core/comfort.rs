@@ -148,6 +148,10 @@ pub fn wk_state_space() -> (DMatrix<f64>, DVector<f64>, DVector<f64>, f64) {
     (a, b, r, d)
 }
 
+/// The row pattern of the discretised cascade (see [`WkFilter::each`]).
+const CASCADE_ENDS: [usize; 8] = [2, 2, 4, 4, 6, 6, 8, 8];
+const CASCADE_C_START: usize = 4;
+
 /// Wk discretised exactly at one time step for a piecewise-linear input (see the module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WkFilter {
@@ -204,80 +208,114 @@ impl WkFilter {
     /// skipped terms are exact zeros), and the input state's own row is not computed (it is set to the
     /// next sample).
     pub fn run(&self, u: &[f64]) -> Vec<f64> {
-        if self.n == 9 {
-            return self.run_fixed::<9>(u);
-        }
-        self.run_dynamic(u)
-    }
-
-    /// [`WkFilter::run`] for the filter's actual size, with fixed-size arrays (the same arithmetic in
-    /// the same order, so the same bits).
-    fn run_fixed<const N: usize>(&self, u: &[f64]) -> Vec<f64> {
-        let m = N - 1;
-        let mut phi = [[0.0; N]; N];
-        for (i, row) in phi.iter_mut().enumerate() {
-            row.copy_from_slice(&self.phi[i * N..(i + 1) * N]);
-        }
-        let mut gamma = [0.0; N];
-        gamma.copy_from_slice(&self.gamma[..N]);
-        let mut c = [0.0; N];
-        c.copy_from_slice(&self.c[..N]);
-        let mut ends = [0usize; N];
-        for i in 0..m {
-            ends[i] = phi[i][..m]
-                .iter()
-                .rposition(|v| *v != 0.0)
-                .map_or(0, |j| j + 1);
-        }
-        let c_start = c[..m].iter().position(|v| *v != 0.0).unwrap_or(m);
         let mut out = Vec::with_capacity(u.len());
-        let mut x = [0.0; N];
-        if let Some(&u0) = u.first() {
-            x[m] = u0;
-        }
-        let inv_dt = 1.0 / self.dt;
-        for k in 0..u.len() {
-            let mut y = 0.0;
-            for j in c_start..m {
-                y += c[j] * x[j];
-            }
-            out.push(y + c[m] * x[m]);
-            if k + 1 == u.len() {
-                break;
-            }
-            let v = (u[k + 1] - u[k]) * inv_dt;
-            let mut next = [0.0; N];
-            for i in 0..m {
-                let mut acc = 0.0;
-                for j in 0..ends[i] {
-                    acc += phi[i][j] * x[j];
-                }
-                let value = acc + phi[i][m] * x[m] + gamma[i] * v;
-                next[i] = if value.abs() < 1e-285 { 0.0 } else { value };
-            }
-            next[m] = u[k + 1];
-            x = next;
-        }
+        self.each(u, |_, y| out.push(y));
         out
     }
 
-    fn run_dynamic(&self, u: &[f64]) -> Vec<f64> {
-        let n = self.n;
-        let m = n - 1; // the input state
-        let mut out = Vec::with_capacity(u.len());
-        let mut x = vec![0.0; n];
-        let mut next = vec![0.0; n];
-        if let Some(&u0) = u.first() {
-            x[m] = u0;
+    /// Calls `f(k, y[k])` for every sample of the weighted signal of `u`, in order, without storing
+    /// it: [`WkFilter::run`] is this with a push. The filter of [`wk_state_space`] (9 states with the
+    /// input, its rows ending after 2, 2, 4, 4, 6, 6, 8, 8 states and its output row starting at
+    /// state 4) takes a loop with that pattern fixed at compile time; any other takes the loop that
+    /// reads it at run time. Both do the same arithmetic in the same order, so they give the same
+    /// bits.
+    pub fn each(&self, u: &[f64], f: impl FnMut(usize, f64)) {
+        let (ends, c_start) = self.pattern();
+        if self.n == 9 && ends[..8] == CASCADE_ENDS && c_start == CASCADE_C_START {
+            self.each_cascade(u, f);
+        } else {
+            self.each_dynamic(u, &ends, c_start, f);
         }
-        // Per row: one past its last non-zero entry among the states.
-        let ends: Vec<usize> = (0..m)
+    }
+
+    /// Per state row, one past its last non-zero entry among the states; and the first non-zero entry
+    /// of the output row among the states.
+    fn pattern(&self) -> (Vec<usize>, usize) {
+        let n = self.n;
+        let m = n.saturating_sub(1);
+        let ends = (0..m)
             .map(|i| {
                 let row = &self.phi[i * n..i * n + m];
                 row.iter().rposition(|v| *v != 0.0).map_or(0, |j| j + 1)
             })
             .collect();
         let c_start = self.c[..m].iter().position(|v| *v != 0.0).unwrap_or(m);
+        (ends, c_start)
+    }
+
+    /// [`WkFilter::each`] for the cascade's own pattern, in fixed-size arrays.
+    fn each_cascade(&self, u: &[f64], mut f: impl FnMut(usize, f64)) {
+        const N: usize = 9;
+        const M: usize = N - 1;
+        let mut phi = [[0.0; N]; M];
+        for (i, row) in phi.iter_mut().enumerate() {
+            row.copy_from_slice(&self.phi[i * N..(i + 1) * N]);
+        }
+        let mut gamma = [0.0; M];
+        gamma.copy_from_slice(&self.gamma[..M]);
+        let mut c = [0.0; N];
+        c.copy_from_slice(&self.c[..N]);
+        /// Row `i` of the next state, summed over its first `E` states, then the input state and the
+        /// input's slope; a value this small is flushed to zero (see `each_dynamic`).
+        #[inline(always)]
+        fn row<const E: usize>(p: &[f64; N], x: &[f64; N], g: f64, v: f64) -> f64 {
+            let mut acc = 0.0;
+            for j in 0..E {
+                acc += p[j] * x[j];
+            }
+            let value = acc + p[M] * x[M] + g * v;
+            if value.abs() < 1e-285 {
+                0.0
+            } else {
+                value
+            }
+        }
+        let mut x = [0.0; N];
+        let Some(&u0) = u.first() else {
+            return;
+        };
+        x[M] = u0;
+        let inv_dt = 1.0 / self.dt;
+        let last = u.len() - 1;
+        for k in 0..u.len() {
+            let mut y = 0.0;
+            for j in CASCADE_C_START..M {
+                y += c[j] * x[j];
+            }
+            f(k, y + c[M] * x[M]);
+            if k == last {
+                break;
+            }
+            let v = (u[k + 1] - u[k]) * inv_dt;
+            x = [
+                row::<2>(&phi[0], &x, gamma[0], v),
+                row::<2>(&phi[1], &x, gamma[1], v),
+                row::<4>(&phi[2], &x, gamma[2], v),
+                row::<4>(&phi[3], &x, gamma[3], v),
+                row::<6>(&phi[4], &x, gamma[4], v),
+                row::<6>(&phi[5], &x, gamma[5], v),
+                row::<8>(&phi[6], &x, gamma[6], v),
+                row::<8>(&phi[7], &x, gamma[7], v),
+                u[k + 1],
+            ];
+        }
+    }
+
+    /// [`WkFilter::each`] for any pattern `ends`, `c_start` (see [`WkFilter::pattern`]).
+    fn each_dynamic(
+        &self,
+        u: &[f64],
+        ends: &[usize],
+        c_start: usize,
+        mut f: impl FnMut(usize, f64),
+    ) {
+        let n = self.n;
+        let m = n - 1; // the input state
+        let mut x = vec![0.0; n];
+        let mut next = vec![0.0; n];
+        if let Some(&u0) = u.first() {
+            x[m] = u0;
+        }
         let inv_dt = 1.0 / self.dt;
         for k in 0..u.len() {
             let y: f64 = self.c[c_start..m]
@@ -286,7 +324,7 @@ impl WkFilter {
                 .map(|(c, x)| c * x)
                 .sum::<f64>()
                 + self.c[m] * x[m];
-            out.push(y);
+            f(k, y);
             if k + 1 == u.len() {
                 break;
             }
@@ -307,7 +345,6 @@ impl WkFilter {
             std::mem::swap(&mut x, &mut next);
             x[m] = u[k + 1];
         }
-        out
     }
 }
 
@@ -403,42 +440,77 @@ fn stats(y: &[f64], dt: f64) -> (f64, f64, f64) {
     ((s2 / y.len() as f64).sqrt(), peak, libm::pow(s4 * dt, 0.25))
 }
 
+/// [`stats`] of the signal `u` weighted by `filter`, over the samples from index `from` on, in one pass
+/// that stores nothing: the same sums in the same order, so the same bits. Only when y² or y⁴
+/// overflows is the weighted signal stored, for [`stats`]'s scaled sums.
+fn weighted_stats(filter: &WkFilter, u: &[f64], from: usize) -> (f64, f64, f64) {
+    let (mut s2, mut s4, mut peak, mut count) = (0.0, 0.0, 0.0f64, 0usize);
+    filter.each(u, |k, v| {
+        if k >= from {
+            let v2 = v * v;
+            s2 += v2;
+            s4 += v2 * v2;
+            peak = peak.max(v.abs());
+            count += 1;
+        }
+    });
+    if count == 0 {
+        return (0.0, 0.0, 0.0);
+    }
+    if (!s2.is_finite() || !s4.is_finite()) && peak.is_finite() && peak > 0.0 {
+        let y = filter.run(u);
+        return stats(&y[from..], filter.dt());
+    }
+    (
+        (s2 / count as f64).sqrt(),
+        peak,
+        libm::pow(s4 * filter.dt(), 0.25),
+    )
+}
+
+/// The dynamic tyre load coefficient: the standard deviation of `force` over `window` (two passes: the
+/// mean, then the mean square deviation) over the static wheel load.
+fn tyre_load(window: std::ops::Range<usize>, force: impl Fn(usize) -> f64, plant: &Vehicle) -> f64 {
+    let count = window.len();
+    if count == 0 {
+        return 0.0;
+    }
+    let mean = window.clone().map(&force).sum::<f64>() / count as f64;
+    let var = window.map(|k| (force(k) - mean).powi(2)).sum::<f64>() / count as f64;
+    var.sqrt() / ((plant.sprung_mass + plant.unsprung_mass) * G)
+}
+
 /// The RMS of `u` weighted by `filter`, over the samples from index `from` on.
 pub fn weighted_rms(filter: &WkFilter, u: &[f64], from: usize) -> f64 {
-    let y = filter.run(u);
-    stats(y.get(from..).unwrap_or(&[]), filter.dt()).0
+    weighted_stats(filter, u, from).0
 }
 
 /// The figures of a trace on times `t`, for the plant vehicle `plant`, the disturbance starting at
 /// `start`; `filter` must be made for the trace's time step.
 pub fn assess(t: &[f64], trace: &Trace, plant: &Vehicle, start: f64, filter: &WkFilter) -> Comfort {
     let i0 = index_before(t, start);
-    let aw_signal = filter.run(trace.get(Output::BodyAccel));
-    let (aw, peak, vdv) = stats(aw_signal.get(i0..).unwrap_or(&[]), filter.dt());
+    let (aw, peak, vdv) = weighted_stats(filter, trace.get(Output::BodyAccel), i0);
     let crest_factor = if aw > 0.0 { peak / aw } else { 0.0 };
 
     let x3 = trace.get(Output::TyreDefl);
     let dt = filter.dt();
-    let force = |k: usize| -> f64 {
-        let rate = if plant.tyre_damping == 0.0 || x3.len() < 2 {
-            0.0
-        } else if k == 0 {
-            (x3[1] - x3[0]) / dt
-        } else if k + 1 == x3.len() {
-            (x3[k] - x3[k - 1]) / dt
-        } else {
-            (x3[k + 1] - x3[k - 1]) / (2.0 * dt)
-        };
-        plant.tyre_stiffness * x3[k] + plant.tyre_damping * rate
-    };
     let window = i0.min(x3.len())..x3.len();
-    let count = window.len();
-    let dynamic_tyre_load = if count == 0 {
-        0.0
+    let dynamic_tyre_load = if plant.tyre_damping == 0.0 || x3.len() < 2 {
+        // No damping (the paper's tyre): the force is the spring's alone, and its loops are tight.
+        let (k, b) = (plant.tyre_stiffness, plant.tyre_damping);
+        tyre_load(window, |i| k * x3[i] + b * 0.0, plant)
     } else {
-        let mean = window.clone().map(force).sum::<f64>() / count as f64;
-        let var = window.map(|k| (force(k) - mean).powi(2)).sum::<f64>() / count as f64;
-        var.sqrt() / ((plant.sprung_mass + plant.unsprung_mass) * G)
+        let force = |i: usize| -> f64 {
+            let rate = if i == 0 {
+                (x3[1] - x3[0]) / dt
+            } else if i + 1 == x3.len() {
+                (x3[i] - x3[i - 1]) / dt
+            } else {
+                (x3[i + 1] - x3[i - 1]) / (2.0 * dt)
+            };
+            plant.tyre_stiffness * x3[i] + plant.tyre_damping * rate
+        };
+        tyre_load(window, force, plant)
     };
     let working_space = trace
         .get(Output::Travel)

@@ -327,7 +327,7 @@ impl IncrementalSweep {
     pub fn new(a: &Analysis, grid: &SweepGrid) -> Result<IncrementalSweep> {
         grid.validate()?;
         let s = &a.scenario;
-        let zr = a.road.clone();
+        let zr = a.road.to_vec();
         let t: Vec<f64> = (0..zr.len()).map(|k| road::sample_time(k, s.dt)).collect();
         let values = grid.values();
         let n = values.len();
