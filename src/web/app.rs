@@ -25,6 +25,10 @@ pub const LONG_RUN_SAMPLES: usize = 100_000;
 /// Milliseconds of staged work per frame before yielding to the browser.
 const FRAME_BUDGET_MS: f64 = 24.0;
 
+/// The same for the update that loads tuned gains: it follows the tuner's frames, which are kept under
+/// 16 ms each, so its own frames are too (a stage, a chart, or the figures, per frame).
+const FOLLOW_UP_BUDGET_MS: f64 = 4.0;
+
 /// A mounted app. Dropping it removes its event listeners.
 pub struct App {
     state: Rc<RefCell<State>>,
@@ -102,15 +106,18 @@ pub fn mount_with(
         let st = state.clone();
         let fr = Rc::downgrade(&frame);
         *frame.borrow_mut() = Some(Closure::new(move |t: f64| {
+            let start = dom::now_ms();
             st.borrow_mut().frame_requested = false;
             let updated = run_update(&st) || continue_job(&st) || {
                 let mut s = st.borrow_mut();
-                continue_draw(&mut s, dom::now_ms() + FRAME_BUDGET_MS)
+                let budget = s.drawing.as_ref().map_or(FRAME_BUDGET_MS, |d| d.budget_ms);
+                continue_draw(&mut s, dom::now_ms() + budget)
             };
             views_tick(&st, t, updated);
             if !updated {
                 tune::tick(&st);
             }
+            tune::watch_frame(&st, dom::now_ms() - start, updated);
             if let Some(fr) = fr.upgrade() {
                 request_frame(&st, &fr);
             }
@@ -136,6 +143,9 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
         return false;
     }
     s.dirty = false;
+    // The update that loads tuned gains is staged; if it turns out to change nothing, so is nothing.
+    let follow_up = std::mem::take(&mut s.stage_next);
+    s.tune_watch &= follow_up;
     let root = s.root.clone();
     let (values, bad) = sync::read_controls(&s.value_elements);
     let errors: Vec<FieldError> = bad
@@ -170,10 +180,12 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
             // Nothing valid changed: keep what is on the screen, and drop a long run still computing a
             // setting the controls no longer show.
             s.job = None;
+            s.tune_watch = false;
             status::show_errors(&root, &resolved.errors);
             return false;
         }
         Resolution::Failed => {
+            s.tune_watch = false;
             status::show_errors(&root, &resolved.errors);
             if from_whole_scenario {
                 // An imported file or a link that cannot be computed changes nothing: the controls go
@@ -189,12 +201,18 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
     };
     // A newer setting replaces a long run still in progress.
     s.job = None;
-    if job.samples() > LONG_RUN_SAMPLES {
+    if job.samples() > LONG_RUN_SAMPLES || follow_up {
         let compute_ms = dom::now_ms() - t0;
         s.job = Some(PendingJob {
             job,
             compute_ms,
             engine_ms,
+            budget_ms: if follow_up {
+                FOLLOW_UP_BUDGET_MS
+            } else {
+                FRAME_BUDGET_MS
+            },
+            next_frame: follow_up,
         });
         drop(guard);
         return continue_job(st);
@@ -202,7 +220,7 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
     let te = dom::now_ms();
     s.engine.finish(job);
     engine_ms += dom::now_ms() - te;
-    complete_update(s, t0, engine_ms, false);
+    complete_update(s, t0, engine_ms, None);
     true
 }
 
@@ -213,12 +231,17 @@ fn continue_job(st: &Rc<RefCell<State>>) -> bool {
     let Some(mut pending) = s.job.take() else {
         return false;
     };
+    if std::mem::take(&mut pending.next_frame) {
+        s.job = Some(pending);
+        return false;
+    }
     let start = dom::now_ms();
+    let budget = pending.budget_ms;
     let mut done = pending.job.progress() >= 1.0;
-    while !done && dom::now_ms() - start < FRAME_BUDGET_MS {
+    while !done && dom::now_ms() - start < budget {
         done = s.engine.step(&mut pending.job);
     }
-    if done && pending.job.progress() >= 1.0 && dom::now_ms() - start > FRAME_BUDGET_MS / 3.0 {
+    if done && pending.job.progress() >= 1.0 && dom::now_ms() - start > budget / 3.0 {
         // Commit and draw in the next frame, so that no frame does both.
         done = false;
     }
@@ -240,15 +263,16 @@ fn continue_job(st: &Rc<RefCell<State>>) -> bool {
         &mut s,
         dom::now_ms() - compute_before,
         pending.engine_ms + finish_ms,
-        true,
+        Some(pending.budget_ms),
     );
     // Complete once the last chart is drawn (possibly in a later frame).
     s.drawing.is_none()
 }
 
 /// What follows a successful computation: remember the settings, draw, fill the figures, report.
-/// `t0` is when the computation started (for a staged run, now minus the sum of its slices).
-fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: bool) {
+/// `t0` is when the computation started (for a staged run, now minus the sum of its slices); a staged
+/// run gives its milliseconds per frame, and draws a chart per frame.
+fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: Option<f64>) {
     let root = s.root.clone();
     let Some(scenario) = s.engine.last().map(|a| a.scenario.clone()) else {
         return;
@@ -279,9 +303,14 @@ fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: bool) {
             draw_ms: 0.0,
         },
         first,
+        budget_ms: staged.unwrap_or(FRAME_BUDGET_MS),
     });
-    // A long run draws a chart per frame (the first one now); otherwise everything is drawn now.
-    let deadline = if staged { dom::now_ms() } else { f64::INFINITY };
+    // A staged run draws a chart per frame (the first one now); otherwise everything is drawn now.
+    let deadline = if staged.is_some() {
+        dom::now_ms()
+    } else {
+        f64::INFINITY
+    };
     continue_draw(s, deadline);
 }
 

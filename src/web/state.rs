@@ -36,6 +36,10 @@ pub(super) struct PendingJob {
     pub job: Job,
     pub compute_ms: f64,
     pub engine_ms: f64,
+    /// Milliseconds of stages per frame.
+    pub budget_ms: f64,
+    /// Start in the next frame (the one that began it has done its share).
+    pub next_frame: bool,
 }
 
 /// An update whose charts are being drawn: its timings so far.
@@ -44,6 +48,8 @@ pub(super) struct Drawing {
     pub times: UpdateTimes,
     /// The app's first update (it fills the figures before drawing).
     pub first: bool,
+    /// Milliseconds of drawing per frame (a staged update draws a chart at a time).
+    pub budget_ms: f64,
 }
 
 pub(super) struct State {
@@ -83,6 +89,12 @@ pub(super) struct State {
     pub tuner: Option<(Scenario, crate::core::tune::Tuner)>,
     /// The last finished tuning: its scenario with the tuned gains and the tuned J.
     pub tuned: Option<(Scenario, f64)>,
+    /// Spread the next update over frames whatever its length (the one that loads tuned gains, which
+    /// follows the tuner's frames, so that no frame of the whole run is long).
+    pub stage_next: bool,
+    /// Record each frame's work in `#tune-progress` until the update that loads the tuned gains is
+    /// complete ([`super::tune::watch_frame`]).
+    pub tune_watch: bool,
 }
 
 impl State {
@@ -112,6 +124,8 @@ impl State {
             views: views::Views::default(),
             tuner: None,
             tuned: None,
+            stage_next: false,
+            tune_watch: false,
         }
     }
 }

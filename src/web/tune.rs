@@ -102,6 +102,8 @@ pub(super) fn tick(st: &Rc<RefCell<State>>) {
         Some((pid, j)) => {
             scenario.pid = pid;
             s.tuned = Some((scenario.clone(), j));
+            s.stage_next = true;
+            s.tune_watch = true;
             drop(s);
             load_scenario(st, scenario, true);
             record_tick(&root, dom::now_ms() - start, false);
@@ -113,5 +115,18 @@ pub(super) fn tick(st: &Rc<RefCell<State>>) {
                 "no stable PID was found to start from",
             )],
         ),
+    }
+}
+
+/// After a tuning: records the whole work of each frame (`frame_ms`) in `#tune-progress` as the
+/// tuner's ticks are, until the update that loads the tuned gains is complete (`updated`).
+pub(super) fn watch_frame(st: &Rc<RefCell<State>>, frame_ms: f64, updated: bool) {
+    let mut s = st.borrow_mut();
+    if !s.tune_watch || s.tuner.is_some() {
+        return;
+    }
+    record_tick(&s.root, frame_ms, false);
+    if updated {
+        s.tune_watch = false;
     }
 }

@@ -442,7 +442,8 @@ if (measure) {
     await page.click('.view-tabs [data-view=time]');
   }
   // Tune PID on the paper's case: the time until the tuned gains are loaded, and the longest frame
-  // meanwhile (the tuner runs a few evaluations per frame, time-boxed).
+  // meanwhile (the tuner runs a few evaluations per frame, time-boxed; the update that loads the gains
+  // is then staged, and `data-tick-max-ms` covers its frames too).
   {
     const runs = [];
     for (let i = 0; i < 3; i++) {
@@ -469,7 +470,7 @@ if (measure) {
         }
         // The frame that loads the tuned gains is followed by their update and draw.
         const updates = Number(st.dataset.updates);
-        for (let k = 0; k < 20 && Number(st.dataset.updates) === updates; k++) {
+        for (let k = 0; k < 60 && Number(st.dataset.updates) === updates; k++) {
           await new Promise((r) => requestAnimationFrame(r));
           const now = performance.now();
           worst = Math.max(worst, now - last);
@@ -479,10 +480,10 @@ if (measure) {
       }));
     }
     report.tune_pid = { runs, median_wall_ms: quantile(runs.map((r) => r.wall_ms), 0.5), worst_wall_ms: Math.max(...runs.map((r) => r.wall_ms)), worst_frame_ms: Math.max(...runs.map((r) => r.worst_frame_ms)), worst_tick_ms: Math.max(...runs.map((r) => r.worst_tick_ms)), worst_after_ms: Math.max(...runs.map((r) => r.update_compute_ms + r.update_draw_ms)) };
-    console.log(`Tune PID (paper's case): median ${report.tune_pid.median_wall_ms.toFixed(0)} ms to the tuned gains (worst ${report.tune_pid.worst_wall_ms.toFixed(0)} ms) over ${runs[0].frames} frames; the tuner's longest frame of work ${report.tune_pid.worst_tick_ms.toFixed(1)} ms (the page's longest frame interval ${report.tune_pid.worst_frame_ms.toFixed(1)} ms), the tuned gains' update ${report.tune_pid.worst_after_ms.toFixed(1)} ms; Kp ${runs[0].kp_before} -> ${runs[0].kp_after}`);
+    console.log(`Tune PID (paper's case): median ${report.tune_pid.median_wall_ms.toFixed(0)} ms to the tuned gains (worst ${report.tune_pid.worst_wall_ms.toFixed(0)} ms) over ${runs[0].frames} frames; the longest frame of work (the tuner's, then the tuned gains' update, staged a stage, a chart or the figures per frame) ${report.tune_pid.worst_tick_ms.toFixed(1)} ms (the page's longest frame interval ${report.tune_pid.worst_frame_ms.toFixed(1)} ms), the tuned gains' update ${report.tune_pid.worst_after_ms.toFixed(1)} ms; Kp ${runs[0].kp_before} -> ${runs[0].kp_after}`);
     if (!runs.every((r) => r.finished)) fail(`Tune PID: did not finish (${JSON.stringify(runs)})`);
     if (report.tune_pid.worst_wall_ms > 3000) fail(`Tune PID: ${report.tune_pid.worst_wall_ms} ms > 3 s budget`);
-    if (report.tune_pid.worst_tick_ms > 16) fail(`Tune PID: a frame of ${report.tune_pid.worst_tick_ms} ms of tuning > 16 ms budget`);
+    if (report.tune_pid.worst_tick_ms > 16) fail(`Tune PID: a frame of ${report.tune_pid.worst_tick_ms} ms of work (tuning or the tuned update) > 16 ms budget`);
   }
   // A long run (60 s at 0.1 ms: 600 001 samples per signal) must not freeze the page: it is computed a
   // stage per frame and drawn a chart per frame, and shows its progress.
