@@ -525,3 +525,67 @@ pub fn assess(t: &[f64], trace: &Trace, plant: &Vehicle, start: f64, filter: &Wk
         working_space,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A signal with content across Wk's band (0.1–200 Hz), a step and a stretch of exact zeros.
+    fn signal(len: usize, dt: f64) -> Vec<f64> {
+        (0..len)
+            .map(|k| {
+                let t = k as f64 * dt;
+                if (0.5..0.6).contains(&t) {
+                    return 0.0;
+                }
+                let tone = |f: f64, a: f64| a * libm::sin(2.0 * std::f64::consts::PI * f * t);
+                tone(0.3, 2.0) + tone(4.0, 1.0) + tone(40.0, 0.3) + tone(150.0, 0.1)
+                    + if t > 1.0 { 0.7 } else { 0.0 }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_cascade_loop_gives_the_bits_of_the_loop_that_reads_its_pattern() {
+        for dt in [1e-4, 1e-3, 2e-3, 1e-2] {
+            let f = WkFilter::new(dt).expect("a valid dt");
+            let (ends, c_start) = f.pattern();
+            // The cascade's pattern is what `each` takes the fixed loop for.
+            assert_eq!((&ends[..], c_start), (&CASCADE_ENDS[..], CASCADE_C_START));
+            let u = signal(4001, dt);
+            let mut fixed = Vec::new();
+            f.each_cascade(&u, |_, y| fixed.push(y));
+            let mut dynamic = Vec::new();
+            f.each_dynamic(&u, &ends, c_start, |_, y| dynamic.push(y));
+            assert_eq!(fixed.len(), u.len());
+            assert!(fixed.iter().any(|y| *y != 0.0));
+            let same = fixed
+                .iter()
+                .zip(&dynamic)
+                .all(|(a, b)| a.to_bits() == b.to_bits() || (*a == 0.0 && *b == 0.0));
+            assert!(same, "dt {dt}: the two loops differ");
+        }
+    }
+
+    #[test]
+    fn the_statistics_in_the_filters_pass_equal_those_of_the_stored_signal() {
+        let f = WkFilter::new(1e-3).expect("a valid dt");
+        let u = signal(3001, 1e-3);
+        // Huge inputs make y² and y⁴ overflow, which takes the scaled sums of `stats`.
+        let huge: Vec<f64> = u.iter().map(|v| v * 1e90).collect();
+        for u in [&u, &huge] {
+            let y = f.run(u);
+            for from in [0, 1, 700, 3000, 3001, 5000] {
+                let want = stats(y.get(from..).unwrap_or(&[]), f.dt());
+                let got = weighted_stats(&f, u, from);
+                assert_eq!(
+                    (got.0.to_bits(), got.1.to_bits(), got.2.to_bits()),
+                    (want.0.to_bits(), want.1.to_bits(), want.2.to_bits()),
+                    "from {from}: {got:?} vs {want:?}"
+                );
+            }
+        }
+        assert!(weighted_stats(&f, &huge, 0).0.is_finite());
+        assert_eq!(weighted_stats(&f, &[], 0), (0.0, 0.0, 0.0));
+    }
+}
