@@ -213,9 +213,11 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
                 FRAME_BUDGET_MS
             },
             next_frame: follow_up,
+            fine: follow_up,
         });
         drop(guard);
-        return continue_job(st);
+        // A follow-up's stages start in the next frame: this one has read the controls and begun.
+        return !follow_up && continue_job(st);
     }
     let te = dom::now_ms();
     s.engine.finish(job);
@@ -232,16 +234,22 @@ fn continue_job(st: &Rc<RefCell<State>>) -> bool {
         return false;
     };
     if std::mem::take(&mut pending.next_frame) {
+        // Called again in the frame that began the job (see `run_update`): its stages wait.
         s.job = Some(pending);
         return false;
     }
     let start = dom::now_ms();
     let budget = pending.budget_ms;
     let mut done = pending.job.progress() >= 1.0;
+    let mut stages = 0;
     while !done && dom::now_ms() - start < budget {
         done = s.engine.step(&mut pending.job);
+        stages += 1;
     }
-    if done && pending.job.progress() >= 1.0 && dom::now_ms() - start > budget / 3.0 {
+    if done
+        && pending.job.progress() >= 1.0
+        && (dom::now_ms() - start > budget / 3.0 || (pending.fine && stages > 0))
+    {
         // Commit and draw in the next frame, so that no frame does both.
         done = false;
     }
@@ -263,7 +271,7 @@ fn continue_job(st: &Rc<RefCell<State>>) -> bool {
         &mut s,
         dom::now_ms() - compute_before,
         pending.engine_ms + finish_ms,
-        Some(pending.budget_ms),
+        Some((pending.budget_ms, pending.fine)),
     );
     // Complete once the last chart is drawn (possibly in a later frame).
     s.drawing.is_none()
@@ -271,8 +279,9 @@ fn continue_job(st: &Rc<RefCell<State>>) -> bool {
 
 /// What follows a successful computation: remember the settings, draw, fill the figures, report.
 /// `t0` is when the computation started (for a staged run, now minus the sum of its slices); a staged
-/// run gives its milliseconds per frame, and draws a chart per frame.
-fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: Option<f64>) {
+/// run gives its milliseconds per frame and whether it is fine ([`PendingJob::fine`]), and draws a
+/// chart per frame.
+fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: Option<(f64, bool)>) {
     let root = s.root.clone();
     let Some(scenario) = s.engine.last().map(|a| a.scenario.clone()) else {
         return;
@@ -303,8 +312,15 @@ fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: Option<f64>) 
             draw_ms: 0.0,
         },
         first,
-        budget_ms: staged.unwrap_or(FRAME_BUDGET_MS),
+        budget_ms: staged.map_or(FRAME_BUDGET_MS, |(ms, _)| ms),
+        fine: staged.is_some_and(|(_, fine)| fine),
+        skip_frame: staged.is_some_and(|(_, fine)| fine),
+        charts_done: false,
     });
+    if staged.is_some_and(|(_, fine)| fine) {
+        // Its charts start in the next frame (the frame callback's draw call skips this one).
+        return;
+    }
     // A staged run draws a chart per frame (the first one now); otherwise everything is drawn now.
     let deadline = if staged.is_some() {
         dom::now_ms()
@@ -321,12 +337,20 @@ fn continue_draw(s: &mut State, deadline: f64) -> bool {
         return false;
     };
     let root = s.root.clone();
+    if std::mem::take(&mut d.skip_frame) {
+        s.drawing = Some(d);
+        return false;
+    }
+    let deadline = if d.fine { f64::NEG_INFINITY } else { deadline };
     let (pz_output, pz_view) = (s.pz_output, s.pz_view);
     let t = dom::now_ms();
     let mut done = true;
     if let Some(a) = s.engine.last() {
         done = views::draw_visible_until(&root, &mut s.views, a, pz_output, pz_view, deadline);
-        if done && !d.first {
+        if done && d.fine && !std::mem::replace(&mut d.charts_done, true) {
+            // The figures in a frame of their own.
+            done = false;
+        } else if done && !d.first {
             figures::render(&root, a, tuned_cost(&s.scenario, s.tuned.as_ref()));
         }
     }
@@ -345,6 +369,11 @@ fn continue_draw(s: &mut State, deadline: f64) -> bool {
 fn views_tick(st: &Rc<RefCell<State>>, now_ms: f64, updated: bool) {
     let mut s = st.borrow_mut();
     let s = &mut *s;
+    if s.drawing.is_some() {
+        // A staged update is drawing its charts a frame at a time: the views wait, or they would draw
+        // the rest of them in this frame.
+        return;
+    }
     if let Some(a) = s.engine.last() {
         views::tick(
             &s.root,

@@ -40,6 +40,9 @@ pub(super) struct PendingJob {
     pub budget_ms: f64,
     /// Start in the next frame (the one that began it has done its share).
     pub next_frame: bool,
+    /// One thing per frame: stages, then the commit alone, then each chart, then the figures (the
+    /// update that loads tuned gains); otherwise as much as the budget allows.
+    pub fine: bool,
 }
 
 /// An update whose charts are being drawn: its timings so far.
@@ -50,6 +53,12 @@ pub(super) struct Drawing {
     pub first: bool,
     /// Milliseconds of drawing per frame (a staged update draws a chart at a time).
     pub budget_ms: f64,
+    /// One chart per frame, and the figures in a frame of their own (see [`PendingJob::fine`]).
+    pub fine: bool,
+    /// Draw nothing in this frame (its job was committed in it).
+    pub skip_frame: bool,
+    /// Every chart is drawn (a fine update then fills the figures in the next frame).
+    pub charts_done: bool,
 }
 
 pub(super) struct State {
@@ -89,6 +98,11 @@ pub(super) struct State {
     pub tuner: Option<(Scenario, crate::core::tune::Tuner)>,
     /// The last finished tuning: its scenario with the tuned gains and the tuned J.
     pub tuned: Option<(Scenario, f64)>,
+    /// The tuning's work so far: milliseconds and cost evaluations ([`super::tune::tick`] starts a
+    /// slice only if its worst case fits in the frame's budget at their mean).
+    pub tune_work: (f64, usize),
+    /// Tuned gains to load into the controls in the next frame ([`super::tune::tick`]).
+    pub tune_load: Option<Scenario>,
     /// Spread the next update over frames whatever its length (the one that loads tuned gains, which
     /// follows the tuner's frames, so that no frame of the whole run is long).
     pub stage_next: bool,
@@ -124,6 +138,8 @@ impl State {
             views: views::Views::default(),
             tuner: None,
             tuned: None,
+            tune_work: (0.0, 0),
+            tune_load: None,
             stage_next: false,
             tune_watch: false,
         }
@@ -137,6 +153,7 @@ pub(super) fn request_frame(st: &Rc<RefCell<State>>, frame: &Frame) {
         || s.job.is_some()
         || s.drawing.is_some()
         || s.tuner.is_some()
+        || s.tune_load.is_some()
         || s.views.wants_frame())
         || s.frame_requested
     {

@@ -15,10 +15,13 @@ use crate::error::FieldError;
 use crate::present::element_ids::ElementId;
 use crate::present::tuning::progress_text;
 
-/// Milliseconds of tuning per frame.
-const TUNE_BUDGET_MS: f64 = 8.0;
-/// Cost evaluations per slice.
-const SLICE: usize = 20;
+/// Milliseconds of tuning per frame, at most (see [`tick`]).
+const TUNE_BUDGET_MS: f64 = 10.0;
+/// Cost evaluations per slice: the tuner does at least one Nelder–Mead iteration or new simplex.
+const SLICE: usize = 1;
+/// The most cost evaluations one slice can take: a new simplex over six gains (its start and seven
+/// vertices) or an iteration with its shrink (n + 2).
+const STEP_EVALUATIONS: f64 = 8.0;
 
 fn show(root: &Element, progress: Option<f64>) {
     if let Some(p) = query(root, &ElementId::TuneProgress.selector()) {
@@ -60,8 +63,13 @@ pub(super) fn on_click(st: &Rc<RefCell<State>>, target: &Element) -> bool {
             match Tuner::new(&s.scenario) {
                 Ok(t) => {
                     s.tuner = Some((s.scenario.clone(), t));
+                    s.tune_load = None;
+                    s.tune_work = (0.0, 0);
                     show(&root, Some(0.0));
                     record_tick(&root, 0.0, true);
+                    if let Some(p) = query(&root, &ElementId::TuneProgress.selector()) {
+                        let _ = p.set_attribute("data-follow-up-ms", "");
+                    }
                 }
                 Err(e) => status::show_errors(&root, &[FieldError::from(e)]),
             }
@@ -69,6 +77,7 @@ pub(super) fn on_click(st: &Rc<RefCell<State>>, target: &Element) -> bool {
         }
         Some(ElementId::TuneCancel) => {
             s.tuner = None;
+            s.tune_load = None;
             show(&root, None);
             true
         }
@@ -76,21 +85,41 @@ pub(super) fn on_click(st: &Rc<RefCell<State>>, target: &Element) -> bool {
     }
 }
 
-/// One frame of a tuning in progress: evaluations for about [`TUNE_BUDGET_MS`]; at the end the tuned
-/// scenario is loaded (one history entry) and remembered for the cost panel.
+/// One frame of a tuning in progress: evaluations for about [`TUNE_BUDGET_MS`]; at the end (in later
+/// frames) the tuned scenario is remembered for the cost panel and loaded (one history entry).
 pub(super) fn tick(st: &Rc<RefCell<State>>) {
     let mut s = st.borrow_mut();
     let root = s.root.clone();
-    let Some((_, tuner)) = s.tuner.as_mut() else {
+    let start = dom::now_ms();
+    // Each frame does one thing, so that none is long: tuning slices; then pruning the result;
+    // then loading it into the controls; then its update, staged (see `app::run_update`).
+    if let Some(scenario) = s.tune_load.take() {
+        s.stage_next = true;
+        drop(s);
+        load_scenario(st, scenario, true);
+        record_tick(&root, dom::now_ms() - start, false);
+        return;
+    }
+    let Some(finished) = s.tuner.as_ref().map(|(_, t)| t.is_done()) else {
         return;
     };
-    let start = dom::now_ms();
-    let mut done = false;
-    while !done && dom::now_ms() - start < TUNE_BUDGET_MS {
-        done = tuner.step(SLICE);
-    }
-    if !done {
-        show(&root, Some(tuner.progress()));
+    if !finished {
+        // A slice is one Nelder–Mead iteration or a new simplex: at most `STEP_EVALUATIONS` cost
+        // evaluations. Another one runs only if that many, at the mean cost of one so far, still fit in
+        // the budget (the first frame runs one slice, to measure).
+        let (work_ms, work_evals) = s.tune_work;
+        if let Some((_, tuner)) = s.tuner.as_mut() {
+            let first = tuner.evaluations;
+            let bound = if work_evals == 0 {
+                f64::INFINITY
+            } else {
+                STEP_EVALUATIONS * work_ms / work_evals as f64
+            };
+            while !tuner.step(SLICE) && dom::now_ms() - start + bound <= TUNE_BUDGET_MS {}
+            show(&root, Some(tuner.progress()));
+            let evals = tuner.evaluations - first;
+            s.tune_work = (work_ms + dom::now_ms() - start, work_evals + evals);
+        }
         record_tick(&root, dom::now_ms() - start, false);
         return;
     }
@@ -102,10 +131,8 @@ pub(super) fn tick(st: &Rc<RefCell<State>>) {
         Some((pid, j)) => {
             scenario.pid = pid;
             s.tuned = Some((scenario.clone(), j));
-            s.stage_next = true;
+            s.tune_load = Some(scenario);
             s.tune_watch = true;
-            drop(s);
-            load_scenario(st, scenario, true);
             record_tick(&root, dom::now_ms() - start, false);
         }
         None => status::show_errors(
@@ -126,6 +153,11 @@ pub(super) fn watch_frame(st: &Rc<RefCell<State>>, frame_ms: f64, updated: bool)
         return;
     }
     record_tick(&s.root, frame_ms, false);
+    // Each of these frames, in order, for the page check's report.
+    if let Some(p) = query(&s.root, &ElementId::TuneProgress.selector()) {
+        let before = p.get_attribute("data-follow-up-ms").unwrap_or_default();
+        let _ = p.set_attribute("data-follow-up-ms", &format!("{before} {frame_ms:.1}"));
+    }
     if updated {
         s.tune_watch = false;
     }

@@ -476,11 +476,11 @@ if (measure) {
           worst = Math.max(worst, now - last);
           last = now;
         }
-        return { wall_ms: performance.now() - t0, frames, worst_frame_ms: worst, worst_tick_ms: Number(p.dataset.tickMaxMs), update_compute_ms: Number(st.dataset.computeMs), update_draw_ms: Number(st.dataset.drawMs), kp_before: before, kp_after: kp(), finished: started && kp() !== before };
+        return { wall_ms: performance.now() - t0, frames, worst_frame_ms: worst, worst_tick_ms: Number(p.dataset.tickMaxMs), follow_up_ms: (p.dataset.followUpMs ?? '').trim(), update_compute_ms: Number(st.dataset.computeMs), update_draw_ms: Number(st.dataset.drawMs), kp_before: before, kp_after: kp(), finished: started && kp() !== before };
       }));
     }
     report.tune_pid = { runs, median_wall_ms: quantile(runs.map((r) => r.wall_ms), 0.5), worst_wall_ms: Math.max(...runs.map((r) => r.wall_ms)), worst_frame_ms: Math.max(...runs.map((r) => r.worst_frame_ms)), worst_tick_ms: Math.max(...runs.map((r) => r.worst_tick_ms)), worst_after_ms: Math.max(...runs.map((r) => r.update_compute_ms + r.update_draw_ms)) };
-    console.log(`Tune PID (paper's case): median ${report.tune_pid.median_wall_ms.toFixed(0)} ms to the tuned gains (worst ${report.tune_pid.worst_wall_ms.toFixed(0)} ms) over ${runs[0].frames} frames; the longest frame of work (the tuner's, then the tuned gains' update, staged a stage, a chart or the figures per frame) ${report.tune_pid.worst_tick_ms.toFixed(1)} ms (the page's longest frame interval ${report.tune_pid.worst_frame_ms.toFixed(1)} ms), the tuned gains' update ${report.tune_pid.worst_after_ms.toFixed(1)} ms; Kp ${runs[0].kp_before} -> ${runs[0].kp_after}`);
+    console.log(`Tune PID (paper's case): median ${report.tune_pid.median_wall_ms.toFixed(0)} ms to the tuned gains (worst ${report.tune_pid.worst_wall_ms.toFixed(0)} ms) over ${runs[0].frames} frames; the longest frame of work (the tuner's, then the tuned gains' update, staged a stage, a chart or the figures per frame) ${report.tune_pid.worst_tick_ms.toFixed(1)} ms (the page's longest frame interval ${report.tune_pid.worst_frame_ms.toFixed(1)} ms), the tuned gains' update ${report.tune_pid.worst_after_ms.toFixed(1)} ms; Kp ${runs[0].kp_before} -> ${runs[0].kp_after}; the frames from the last tuning slice to the update's end: ${runs.map((r) => '[' + r.follow_up_ms + ']').join(' ')} ms`);
     if (!runs.every((r) => r.finished)) fail(`Tune PID: did not finish (${JSON.stringify(runs)})`);
     if (report.tune_pid.worst_wall_ms > 3000) fail(`Tune PID: ${report.tune_pid.worst_wall_ms} ms > 3 s budget`);
     if (report.tune_pid.worst_tick_ms > 16) fail(`Tune PID: a frame of ${report.tune_pid.worst_tick_ms} ms of work (tuning or the tuned update) > 16 ms budget`);
