@@ -126,62 +126,90 @@ fn series(n: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
     (xs, ys)
 }
 
+/// Asserts that `d` is a subsequence of the points of (xs, ys), in order.
+fn assert_subsequence(d: &[(f64, f64)], xs: &[f64], ys: &[f64]) {
+    let mut j = 0;
+    for p in d {
+        while j < xs.len() && (xs[j], ys[j]) != *p {
+            j += 1;
+        }
+        assert!(
+            j < xs.len(),
+            "decimated point {p:?} is an input point, in order"
+        );
+        j += 1;
+    }
+}
+
+/// The column of x among `cols` equal bins of `range`, brute force.
+fn column_of(x: f64, range: (f64, f64), cols: usize) -> usize {
+    (((x - range.0) / (range.1 - range.0) * cols as f64).floor() as usize).min(cols - 1)
+}
+
 #[test]
-fn decimate_keeps_extremes_and_ends_exactly() {
+fn decimate_keeps_each_columns_envelope_first_and_last_exactly() {
     for (n, cols, seed) in [
         (5001, 700, 1),
         (10_000, 37, 2),
-        (100, 500, 3),
-        (2, 1, 4),
+        (5001, 1, 3),
+        (60_001, 1250, 4),
         (1000, 0, 5),
+        (2001, 500, 6),
     ] {
         let (xs, ys) = series(n, seed);
         let range = (xs[0], xs[n - 1]);
         let d = decimate(&xs, &ys, range, cols);
-        // Brute force.
-        let max = ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let min = ys.iter().cloned().fold(f64::INFINITY, f64::min);
-        assert!(
-            d.iter().any(|p| p.1 == max),
-            "global max kept (n={n}, cols={cols})"
-        );
-        assert!(
-            d.iter().any(|p| p.1 == min),
-            "global min kept (n={n}, cols={cols})"
-        );
+        let c = cols.max(1);
+        assert!(n > PASS_THROUGH_PER_COLUMN * c, "the case decimates");
+        assert_subsequence(&d, &xs, &ys);
+        assert!(d.len() <= 4 * c, "{} points for {c} columns", d.len());
+        assert!(d.len() < n, "decimation drops points (n={n}, cols={cols})");
         assert_eq!(d.first(), Some(&(xs[0], ys[0])));
         assert_eq!(d.last(), Some(&(xs[n - 1], ys[n - 1])));
-        // A subsequence of the input, in order, and at most 2 points per column plus the ends.
-        let mut j = 0;
-        for p in &d {
-            while j < n && (xs[j], ys[j]) != *p {
-                j += 1;
-            }
-            assert!(j < n, "decimated point {p:?} is an input point, in order");
-        }
-        assert!(
-            d.len() <= 2 * cols.max(1) + 2,
-            "{} points for {cols} columns",
-            d.len()
-        );
-        // Every column's own min and max survive.
-        let c = cols.max(1);
-        let bin =
-            |x: f64| (((x - range.0) / (range.1 - range.0) * c as f64).floor() as usize).min(c - 1);
+        // Per column, brute force: its first and last points are kept, and the kept points span
+        // exactly its y interval (so the drawn line covers the same pixels).
         for b in 0..c {
-            let col: Vec<f64> = (0..n).filter(|&i| bin(xs[i]) == b).map(|i| ys[i]).collect();
-            if col.is_empty() {
+            let col: Vec<(f64, f64)> = (0..n)
+                .filter(|&i| column_of(xs[i], range, c) == b)
+                .map(|i| (xs[i], ys[i]))
+                .collect();
+            let kept: Vec<(f64, f64)> = d
+                .iter()
+                .copied()
+                .filter(|p| column_of(p.0, range, c) == b)
+                .collect();
+            let (Some(first), Some(last)) = (col.first(), col.last()) else {
+                assert!(kept.is_empty(), "nothing kept in empty column {b}");
                 continue;
-            }
-            let kept: Vec<f64> = d.iter().filter(|p| bin(p.0) == b).map(|p| p.1).collect();
-            let cmax = col.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-            let cmin = col.iter().cloned().fold(f64::INFINITY, f64::min);
-            assert!(
-                kept.contains(&cmax) && kept.contains(&cmin),
-                "column {b} keeps its extremes"
+            };
+            assert!(kept.len() <= 4, "column {b} keeps {} points", kept.len());
+            assert_eq!(
+                kept.first(),
+                Some(first),
+                "column {b} keeps its first point"
             );
+            assert_eq!(kept.last(), Some(last), "column {b} keeps its last point");
+            let lo = |v: &[(f64, f64)]| v.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+            let hi = |v: &[(f64, f64)]| v.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!(lo(&kept), lo(&col), "column {b} keeps its minimum");
+            assert_eq!(hi(&kept), hi(&col), "column {b} keeps its maximum");
         }
     }
+}
+
+#[test]
+fn decimate_passes_a_series_of_few_points_per_column_through() {
+    for (n, cols) in [(100, 500), (2000, 500), (2, 1), (4, 1), (1, 1)] {
+        let (xs, ys) = series(n, 7);
+        let d = decimate(&xs, &ys, (xs[0], xs[n - 1]), cols);
+        let all: Vec<(f64, f64)> = xs.iter().copied().zip(ys.iter().copied()).collect();
+        assert_eq!(d, all, "n={n}, cols={cols}: drawn whole");
+    }
+    // One point more than the threshold decimates: at most four per column.
+    let (xs, ys) = series(4 * 50 + 1, 8);
+    let d = decimate(&xs, &ys, (xs[0], xs[200]), 50);
+    assert!(d.len() <= 200);
+    assert_subsequence(&d, &xs, &ys);
 }
 
 #[test]
@@ -190,10 +218,63 @@ fn decimate_skips_non_finite_and_out_of_range_points() {
     let ys = [1.0, f64::INFINITY, -2.0, f64::NAN, 7.0, 3.0, 100.0];
     let d = decimate(&xs, &ys, (0.5, 4.5), 100);
     assert_eq!(d, vec![(2.0, -2.0), (4.0, 7.0)]);
+    // Decimating too: NaN and infinite samples never come through, the finite extremes do.
+    let (xs, mut ys) = series(5001, 9);
+    for i in (0..5001).step_by(7) {
+        ys[i] = if i % 2 == 0 { f64::NAN } else { f64::INFINITY };
+    }
+    let d = decimate(&xs, &ys, (0.0, 50.0), 100);
+    assert!(d.iter().all(|p| p.0.is_finite() && p.1.is_finite()));
+    let finite = || ys.iter().copied().filter(|y| y.is_finite());
+    let max = finite().fold(f64::NEG_INFINITY, f64::max);
+    let min = finite().fold(f64::INFINITY, f64::min);
+    assert!(d.iter().any(|p| p.1 == max) && d.iter().any(|p| p.1 == min));
+}
+
+#[test]
+fn decimate_survives_hostile_input() {
+    let (xs, ys) = series(3000, 10);
+    let range = (xs[0], xs[2999]);
     assert!(decimate(&[], &[], (0.0, 1.0), 10).is_empty());
     assert!(decimate(&xs, &ys, (f64::NAN, 1.0), 10).is_empty());
+    assert!(decimate(&xs, &ys, (0.0, f64::INFINITY), 10).is_empty());
+    assert_eq!(decimate(&[0.5], &[2.0], (0.0, 1.0), 10), vec![(0.5, 2.0)]);
+    assert!(decimate(&[f64::NAN; 50], &[1.0; 50], (0.0, 1.0), 3).is_empty());
+    assert!(decimate(&xs, &[f64::NAN; 3000], range, 3).is_empty());
     // Reversed range and mismatched lengths are fine.
-    assert_eq!(decimate(&xs, &ys[..3], (4.5, 0.5), 10), vec![(2.0, -2.0)]);
+    let short = [0.0, 1.0, 2.0, f64::NAN];
+    assert_eq!(
+        decimate(&short, &ys[..2], (4.5, -0.5), 10),
+        vec![(0.0, ys[0]), (1.0, ys[1])]
+    );
+    // Zero columns count as one; a zero-width range puts every point in one column.
+    for d in [
+        decimate(&xs, &ys, range, 0),
+        decimate(&[3.0; 3000], &ys, (3.0, 3.0), 100),
+    ] {
+        assert!(d.len() <= 4 && d.len() >= 2, "{} points", d.len());
+        let max = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        assert!(d.iter().any(|p| p.1 == max));
+        assert_eq!(d.first().map(|p| p.1), Some(ys[0]));
+        assert_eq!(d.last().map(|p| p.1), Some(ys[2999]));
+    }
+    // A range too wide for f64 arithmetic, and extreme values: no panic, the ends are kept.
+    let wide: Vec<f64> = (0..3000).map(|i| -1e308 + i as f64 * 5e304).collect();
+    let d = decimate(&wide, &ys, (-f64::MAX, f64::MAX), 5);
+    assert_eq!(d.first(), Some(&(wide[0], ys[0])));
+    assert_eq!(d.last(), Some(&(wide[2999], ys[2999])));
+    let huge: Vec<f64> = ys.iter().map(|y| y * 1e300).collect();
+    let d = decimate(&xs, &huge, range, 10);
+    assert!(d
+        .iter()
+        .any(|p| p.1 == huge.iter().copied().fold(f64::MIN, f64::max)));
+    // Unsorted x: still a subsequence, and the global extremes survive.
+    let shuffled: Vec<f64> = (0..3000).map(|i| xs[(i * 1237) % 3000]).collect();
+    let d = decimate(&shuffled, &ys, range, 20);
+    assert_subsequence(&d, &shuffled, &ys);
+    let max = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let min = ys.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(d.iter().any(|p| p.1 == max) && d.iter().any(|p| p.1 == min));
 }
 
 // ----- Layout.

@@ -11,16 +11,16 @@
 //! - [`draw_quarter_car`]: the animated quarter-car schematic;
 //! - [`draw_tradeoff`]: the trade-off map of LQR designs (comfort against road holding).
 //!
-//! Every series is decimated to a min/max envelope of about two points per pixel column
-//! ([`decimate`](fn@decimate)), so a chart costs a few polylines whatever the number of samples, and
-//! every peak is kept exactly.
+//! Every series is decimated to the pixel columns it covers, at most four points per column (first,
+//! lowest, highest, last: [`decimate`](fn@decimate)), so a chart costs a few polylines whatever the
+//! number of samples, every peak is kept exactly and the drawn envelope is the same.
 //! Axes are built from our own tick lists (at most six labels per axis: on the canvas each label costs a
 //! text measurement). Non-finite values are never drawn; see [`draw_time`] for the rule that keeps a
 //! diverging suspension from dominating the axes.
 //!
 //! One job per file: `style` colours and looks, `error` the error type, `axis` the data ↔
 //! pixel mapping and the plotters coordinate, `ticks` tick lists and labels, `range` hulls and padding,
-//! `decimate` the min/max envelope, `frame` the shared frame and series helpers, `legend` the legend and
+//! `decimate` the per-column envelope, `frame` the shared frame and series helpers, `legend` the legend and
 //! its placement, then one file per chart (`time`, `poles`, `lines`, `quarter_car`, `tradeoff`) and
 //! `svg`.
 
@@ -41,7 +41,7 @@ mod time;
 mod tradeoff;
 
 pub use axis::{Axis, ChartLayout, Scale};
-pub use decimate::decimate;
+pub use decimate::{decimate, PASS_THROUGH_PER_COLUMN};
 pub use error::ChartError;
 pub use lines::{draw_lines, LineChart, Series};
 pub use poles::{draw_pole_zero, draw_pole_zero_with, LocusOverlay, PzView, SYMLOG_S0};
