@@ -5,6 +5,7 @@
 
 pub mod benchmarks;
 pub mod chart_ids;
+pub mod chart_key;
 pub mod chart_summary;
 pub mod charts;
 pub mod controls;

@@ -21,7 +21,7 @@ pub(super) fn device_pixel_ratio() -> f64 {
 }
 
 /// The backing-store size that matches a canvas's CSS size at `dpr`.
-fn backing_size(canvas: &HtmlCanvasElement, dpr: f64) -> (u32, u32) {
+pub(super) fn backing_size(canvas: &HtmlCanvasElement, dpr: f64) -> (u32, u32) {
     let el: &HtmlElement = canvas.unchecked_ref();
     let w = (el.client_width().max(1) as f64 * dpr).round() as u32;
     let h = (el.client_height().max(1) as f64 * dpr).round() as u32;

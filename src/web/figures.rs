@@ -1,12 +1,14 @@
 //! The figures: the table `#metrics`, the stability badges `#badges`, the comfort row `#comfort` and
 //! the random-road row `#random-road` and the cost panel `#cost-panel`.
-//! Their markup is built in [`crate::present::figures`]; this module only puts it into the page.
+//! Their markup is built in [`crate::present::figures`]; this module only puts it into the page, and
+//! only where it changed: parsing the markup and building its nodes is most of their cost.
 
 use web_sys::Element;
 
 use super::dom::query;
 use crate::core::analysis::Analysis;
 use crate::present::chart_ids::CanvasId;
+use crate::present::chart_key::Fingerprint;
 use crate::present::element_ids::ElementId;
 use crate::present::{benchmarks, chart_summary, cost_panel, figures, hardware_figures};
 
@@ -22,7 +24,7 @@ pub fn render(root: &Element, a: &Analysis, tuned: Option<f64>) {
         (ElementId::Benchmark, benchmarks::panel(a)),
     ] {
         if let Some(e) = query(root, &id.selector()) {
-            e.set_inner_html(&html);
+            set_html(&e, &html);
         }
     }
     // Each chart's text alternative, and the open lesson answers.
@@ -32,4 +34,14 @@ pub fn render(root: &Element, a: &Analysis, tuned: Option<f64>) {
         }
     }
     super::lessons::refresh(root, a);
+}
+
+/// Sets `e`'s content to `html` unless it holds that markup already (as set by this function: the key
+/// of its markup is kept in the element's `data-html-key`).
+fn set_html(e: &Element, html: &str) {
+    let key = format!("{:016x}", Fingerprint::default().text(html).finish());
+    if e.get_attribute("data-html-key").as_deref() != Some(key.as_str()) {
+        e.set_inner_html(html);
+        let _ = e.set_attribute("data-html-key", &key);
+    }
 }

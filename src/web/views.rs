@@ -5,13 +5,17 @@
 //!
 //! Every canvas remembers the analysis generation it was last drawn for, and only canvases of the view
 //! on screen are drawn: a hidden view costs nothing until it is shown, then it is drawn at once. While
-//! the animation plays, only the schematic and the cursor overlays are redrawn.
+//! the animation plays, only the schematic and the cursor overlays are redrawn. The time charts and the
+//! pole-zero map also remember the key of what they show ([`crate::present::chart_key`], with the
+//! canvas size): an update that leaves a chart's data alone leaves its canvas alone.
 
 use plotters::prelude::*;
 use web_sys::Element;
 
 use super::backend::PageBackend;
-use super::canvas::{canvas, context_2d, device_pixel_ratio, fit_canvas, needs_refit};
+use super::canvas::{
+    backing_size, canvas, context_2d, device_pixel_ratio, fit_canvas, needs_refit,
+};
 use super::dom::{self, as_input, query};
 use super::locus::{self, LocusView};
 use super::tradeoff::{self, TradeoffView};
@@ -21,6 +25,7 @@ use crate::core::scenario::Scenario;
 use crate::core::sweep::SweepGrid;
 use crate::core::{Output, Suspension};
 use crate::present::chart_ids::{drawn_in, CanvasId};
+use crate::present::chart_key::{self, Fingerprint};
 use crate::present::charts::{self, ChartLayout, PzView, Style};
 use crate::present::element_ids::ElementId;
 use crate::present::pole_locus;
@@ -39,6 +44,8 @@ pub struct Views {
     pub generation: u64,
     /// The generation each chart canvas was last drawn for (indexed by `CanvasId as usize`).
     drawn: [u64; CanvasId::CHARTS.len()],
+    /// The key of what each chart canvas shows (0: unknown, draw it), indexed as `drawn`.
+    keys: [u64; CanvasId::CHARTS.len()],
     freq: Option<(Scenario, FreqResponse, InvariantPoint)>,
     sweep: Option<IncrementalSweep>,
     sweep_error: Option<String>,
@@ -65,6 +72,7 @@ impl Default for Views {
             freq_output: Some(Output::BodyAccel),
             generation: 1,
             drawn: [0; CanvasId::CHARTS.len()],
+            keys: [0; CanvasId::CHARTS.len()],
             freq: None,
             sweep: None,
             sweep_error: None,
@@ -103,6 +111,24 @@ impl Views {
     /// Marks a chart for redrawing at the next frame.
     pub fn mark_stale(&mut self, c: CanvasId) {
         self.drawn[c as usize] = 0;
+    }
+
+    /// Whether canvas `id` already shows `data` at its current size and style; if not, records `data`
+    /// as what it is about to show. `None` (data without a key) is never shown already.
+    fn shows(&mut self, root: &Element, id: CanvasId, data: Option<Fingerprint>) -> bool {
+        let i = id as usize;
+        let (Some(mut data), Some(c)) = (data, canvas(root, id)) else {
+            self.keys[i] = 0;
+            return false;
+        };
+        let dpr = device_pixel_ratio();
+        let (w, h) = backing_size(&c, dpr);
+        let key = data.size(w, h, style(dpr).scale).finish();
+        if self.keys[i] == key && c.width() == w && c.height() == h {
+            return true;
+        }
+        self.keys[i] = key;
+        false
     }
 
     fn view_stale(&self) -> bool {
@@ -280,6 +306,9 @@ pub fn draw_visible_until(
             CanvasId::Travel | CanvasId::Accel | CanvasId::Disp => {
                 let i = *slot as usize;
                 let o = slot.output().unwrap_or(Output::Travel);
+                if views.shows(root, *slot, Some(chart_key::time_chart(a, o))) {
+                    continue;
+                }
                 // The page's one legend (in the header) stands for all time charts.
                 views.time_layouts[i] = draw_on(root, *slot, |area, st| {
                     let st = Style {
@@ -290,7 +319,17 @@ pub fn draw_visible_until(
                 });
                 views.anim_dirty = true;
             }
-            CanvasId::Poles => locus::draw_poles(root, &mut views.locus, a, pz_output, pz_view),
+            CanvasId::Poles => {
+                // A locus over the map is drawn every time (it grows over frames).
+                let key = views
+                    .locus
+                    .active()
+                    .is_none()
+                    .then(|| chart_key::pole_chart(a, pz_output, pz_view));
+                if !views.shows(root, *slot, key) {
+                    locus::draw_poles(root, &mut views.locus, a, pz_output, pz_view);
+                }
+            }
             CanvasId::Freq => draw_freq(root, views, a),
             CanvasId::Robust => {
                 if views.sweep.as_ref().is_none_or(|s| !s.is_for(&a.scenario)) {

@@ -1,0 +1,116 @@
+//! A cheap key per chart of what it shows, so that the page redraws only the charts whose data
+//! changed: a 64-bit fingerprint of exactly the inputs a chart's drawing function reads from the
+//! analysis (bit patterns, so −0 ≠ +0 and NaN payloads count: a key may change needlessly, never
+//! stay the same when the picture would change, barring a 64-bit collision).
+//!
+//! The page combines a chart's key with its canvas size and style ([`Fingerprint::size`]).
+
+use crate::core::analysis::Analysis;
+use crate::core::Output;
+use crate::present::charts::PzView;
+
+/// A running 64-bit fingerprint (multiply–rotate, as FxHash, over 64-bit words).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Fingerprint(u64);
+
+impl Default for Fingerprint {
+    fn default() -> Self {
+        Fingerprint(0x243F_6A88_85A3_08D3)
+    }
+}
+
+impl Fingerprint {
+    pub fn word(&mut self, w: u64) -> &mut Self {
+        self.0 = (self.0.rotate_left(5) ^ w).wrapping_mul(0x517C_C1B7_2722_0A95);
+        self
+    }
+
+    pub fn number(&mut self, v: f64) -> &mut Self {
+        self.word(v.to_bits())
+    }
+
+    /// A slice, with its length (so that moving a value between two slices changes the key).
+    pub fn numbers(&mut self, vs: &[f64]) -> &mut Self {
+        self.word(vs.len() as u64);
+        for v in vs {
+            self.word(v.to_bits());
+        }
+        self
+    }
+
+    pub fn text(&mut self, s: &str) -> &mut Self {
+        self.word(s.len() as u64);
+        for c in s.as_bytes().chunks(8) {
+            let mut b = [0u8; 8];
+            b[..c.len()].copy_from_slice(c);
+            self.word(u64::from_le_bytes(b));
+        }
+        self
+    }
+
+    /// The canvas a chart is drawn on: its backing-store size and its style's scale.
+    pub fn size(&mut self, width: u32, height: u32, scale: f64) -> &mut Self {
+        self.word((u64::from(width) << 32) | u64::from(height))
+            .number(scale)
+    }
+
+    pub fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+/// The key of the time chart of output `o` ([`crate::present::charts::draw_time`] without a cursor):
+/// the time axis, the road, and per suspension its trace of `o`, its stability and its hardware
+/// mode's shaded spans.
+pub fn time_chart(a: &Analysis, o: Output) -> Fingerprint {
+    let mut f = Fingerprint::default();
+    f.word(o.index() as u64).numbers(&a.t).numbers(&a.road);
+    for s in &a.suspensions {
+        f.word(s.which.index() as u64)
+            .word(s.pole_zero.stability as u64)
+            .numbers(s.trace.get(o));
+        let spans = s.hardware.as_ref().map_or(&[][..], |h| &h.spans[..]);
+        f.word(spans.len() as u64);
+        for sp in spans {
+            f.word(sp.flag as u64).number(sp.from).number(sp.to);
+        }
+    }
+    f
+}
+
+/// The key of the pole-zero map of output `o` in `view`
+/// ([`crate::present::charts::draw_pole_zero_with`] without a locus): every suspension's poles, its
+/// zeros for `o` and its stability, and the hardware mode's estimator poles.
+pub fn pole_chart(a: &Analysis, o: Output, view: PzView) -> Fingerprint {
+    let mut f = Fingerprint::default();
+    f.word(o.index() as u64);
+    match view {
+        PzView::SymLog => f.word(0),
+        PzView::Linear { re, im } => f
+            .word(1)
+            .number(re.0)
+            .number(re.1)
+            .number(im.0)
+            .number(im.1),
+    };
+    for s in &a.suspensions {
+        f.word(s.which.index() as u64)
+            .word(s.pole_zero.stability as u64)
+            .word(s.pole_zero.poles.len() as u64);
+        for p in &s.pole_zero.poles {
+            f.number(p.re).number(p.im);
+        }
+        let zeros = s.pole_zero.zeros_of(o);
+        f.word(zeros.len() as u64);
+        for z in zeros {
+            f.number(z.re).number(z.im).word(z.cancels_pole as u64);
+        }
+    }
+    let estimator = a.hardware.as_ref().and_then(|h| h.kalman.as_ref());
+    let poles = estimator.map_or(&[][..], |k| &k.poles[..]);
+    f.word(poles.len() as u64);
+    for p in poles {
+        f.number(p[0]).number(p[1]);
+    }
+    f
+}
