@@ -13,7 +13,8 @@ pub const PASS_THROUGH_PER_COLUMN: usize = 4;
 /// the segments between columns are the original ones, so the drawn envelope is unchanged at one bin
 /// per pixel column; every extreme and both ends are kept exactly.
 ///
-/// When there are at most [`PASS_THROUGH_PER_COLUMN`] points per column, all of them are returned.
+/// A series of at most [`PASS_THROUGH_PER_COLUMN`] samples per column (counting every sample) is
+/// returned whole, less its invalid points.
 /// A reversed range is put in order; a non-finite range gives nothing; zero columns count as one.
 pub fn decimate(xs: &[f64], ys: &[f64], x_range: (f64, f64), columns: usize) -> Vec<(f64, f64)> {
     let (x0, x1) = if x_range.0 <= x_range.1 {
@@ -26,61 +27,72 @@ pub fn decimate(xs: &[f64], ys: &[f64], x_range: (f64, f64), columns: usize) -> 
     }
     let n = xs.len().min(ys.len());
     let (xs, ys) = (&xs[..n], &ys[..n]);
-    let valid = |i: usize| {
-        let (x, y) = (xs[i], ys[i]);
-        x.is_finite() && y.is_finite() && x >= x0 && x <= x1
-    };
+    // NaN fails every comparison; x within the finite range is finite.
+    let valid = |x: f64, y: f64| x >= x0 && x <= x1 && y.is_finite();
     let cols = columns.max(1);
-    let count = (0..n).filter(|&i| valid(i)).count();
-    if count <= PASS_THROUGH_PER_COLUMN.saturating_mul(cols) {
-        return (0..n)
-            .filter(|&i| valid(i))
-            .map(|i| (xs[i], ys[i]))
+    if n <= PASS_THROUGH_PER_COLUMN.saturating_mul(cols) {
+        return xs
+            .iter()
+            .zip(ys)
+            .filter(|(x, y)| valid(**x, **y))
+            .map(|(x, y)| (*x, *y))
             .collect();
     }
     let width = x1 - x0;
-    let last_col = (cols - 1) as f64;
-    // Column k covers [x0 + k·w/cols, x0 + (k+1)·w/cols); NaN (from a width too large for f64) goes
-    // to column 0 through `as`.
-    let column = |x: f64| {
-        if width > 0.0 {
-            ((x - x0) / width * cols as f64)
-                .floor()
-                .clamp(0.0, last_col) as usize
+    let (colsf, last_col) = (cols as f64, cols - 1);
+    let mut out = Vec::with_capacity(4 * cols);
+    // The run in progress: its column (usize::MAX before the first point), its first, lowest, highest
+    // and last point's index, and its least and greatest y.
+    let mut run = Run {
+        column: usize::MAX,
+        first: 0,
+        min: 0,
+        max: 0,
+        last: 0,
+    };
+    let (mut lo, mut hi) = (0.0, 0.0);
+    for (i, (&x, &y)) in xs.iter().zip(ys).enumerate() {
+        if !valid(x, y) {
+            continue;
+        }
+        // Column k covers [x0 + k·w/cols, x0 + (k+1)·w/cols); NaN (from a width too large for f64)
+        // goes to column 0.
+        let u = if width > 0.0 {
+            ((x - x0) / width * colsf).floor()
+        } else {
+            0.0
+        };
+        let column = if u >= colsf {
+            last_col
+        } else if u > 0.0 {
+            u as usize
         } else {
             0
-        }
-    };
-    let mut out = Vec::with_capacity(4 * cols);
-    let mut run: Option<Run> = None;
-    for i in (0..n).filter(|&i| valid(i)) {
-        let c = column(xs[i]);
-        match &mut run {
-            Some(r) if r.column == c => {
-                if ys[i] < ys[r.min] {
-                    r.min = i;
-                }
-                if ys[i] > ys[r.max] {
-                    r.max = i;
-                }
-                r.last = i;
+        };
+        if column == run.column {
+            if y < lo {
+                (run.min, lo) = (i, y);
             }
-            _ => {
-                if let Some(r) = run.take() {
-                    r.push(xs, ys, &mut out);
-                }
-                run = Some(Run {
-                    column: c,
-                    first: i,
-                    min: i,
-                    max: i,
-                    last: i,
-                });
+            if y > hi {
+                (run.max, hi) = (i, y);
             }
+            run.last = i;
+        } else {
+            if run.column != usize::MAX {
+                run.push(xs, ys, &mut out);
+            }
+            run = Run {
+                column,
+                first: i,
+                min: i,
+                max: i,
+                last: i,
+            };
+            (lo, hi) = (y, y);
         }
     }
-    if let Some(r) = run {
-        r.push(xs, ys, &mut out);
+    if run.column != usize::MAX {
+        run.push(xs, ys, &mut out);
     }
     out
 }
