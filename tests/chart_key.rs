@@ -6,6 +6,7 @@ use sprung::core::poles::Stability;
 use sprung::present::chart_key::{pole_chart, time_chart, Fingerprint};
 use sprung::present::charts::PzView;
 use sprung::{Analysis, Output, Scenario, Suspension};
+use std::sync::Arc;
 
 const TIME_OUTPUTS: [Output; 3] = Output::PAPER;
 
@@ -50,7 +51,7 @@ fn one_sample_of_one_trace_changes_only_its_chart() {
             let mut b = a.clone();
             let s = &mut b.suspensions[which.index()];
             let n = s.trace.signals[o.index()].len();
-            s.trace.signals[o.index()][n / 2] += 1e-12;
+            Arc::make_mut(&mut s.trace).signals[o.index()][n / 2] += 1e-12;
             let (t1, p1) = keys(&b);
             for j in 0..3 {
                 assert_eq!(t1[j] != t0[j], j == k, "{which:?} {o:?}: chart {j}");
@@ -60,7 +61,7 @@ fn one_sample_of_one_trace_changes_only_its_chart() {
     }
     // A NaN sample changes the key, and two equal NaN traces share it.
     let mut b = a.clone();
-    b.suspensions[2].trace.signals[Output::Travel.index()][10] = f64::NAN;
+    Arc::make_mut(&mut b.suspensions[2].trace).signals[Output::Travel.index()][10] = f64::NAN;
     assert_ne!(keys(&b).0[0], t0[0]);
     assert_eq!(keys(&b), keys(&b.clone()));
 }
@@ -70,7 +71,7 @@ fn road_time_poles_and_stability_change_the_charts_that_draw_them() {
     let a = paper();
     let (t0, p0) = keys(&a);
     let mut b = a.clone();
-    b.road[100] += 1e-9;
+    Arc::make_mut(&mut b.road)[100] += 1e-9;
     let (t1, p1) = keys(&b);
     assert!(
         t1.iter().zip(&t0).all(|(x, y)| x != y),
@@ -79,7 +80,9 @@ fn road_time_poles_and_stability_change_the_charts_that_draw_them() {
     assert_eq!(p1, p0);
 
     let mut b = a.clone();
-    b.t.push(b.t.last().unwrap() + 0.001);
+    let mut t = b.t.to_vec();
+    t.push(t.last().unwrap() + 0.001);
+    b.t = t.into();
     assert!(keys(&b).0.iter().zip(&t0).all(|(x, y)| x != y));
 
     let mut b = a.clone();

@@ -1,0 +1,85 @@
+// The page's update times measured two ways, by hand (not in CI), on a built page:
+//
+//   node tests/page/input-events.mjs [DIST] [JSON] [MOVES]     (DIST default target/dist-release)
+//
+// - scripted: as `check.mjs --measure`, MOVES (default 100) moves per slider group, each setting the
+//   slider's value and dispatching an `input` event from the page's own script;
+// - input events: the performance issue's method, 40 real mouse clicks per slider (lqr.q.0,
+//   vehicle.sprung_mass, pid.body.kp) through the browser's input pipeline, each jumping to 30–70 % of
+//   the track (the slider keeps the focus, so the pole locus is shown, as for a user).
+// Both read compute and draw from #status after each update. INPUT_MOVES overrides the 40 clicks;
+// SKIP_SCRIPTED=1 runs only the clicks. `data-detail` of #status, if a build writes it, is summarised too.
+import { chromium } from 'playwright-core';
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+const args = process.argv.slice(2);
+const dist = path.resolve(args[0] || 'target/dist-release');
+const out = args[1];
+const moves = Number(args[2] || 100);
+const SUB = '/sprung';
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.json': 'application/json', '.svg': 'image/svg+xml', '.png': 'image/png' };
+const server = http.createServer((req, res) => {
+  const url = new URL(req.url, 'http://x');
+  let file = path.join(dist, decodeURIComponent(url.pathname.slice(SUB.length)));
+  if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
+  fs.readFile(file, (err, data) => { if (err) { res.writeHead(404); res.end(); return; } res.writeHead(200, { 'Content-Type': types[path.extname(file)] || 'application/octet-stream', 'Cache-Control': 'no-store' }); res.end(data); });
+});
+await new Promise((r) => server.listen(0, '127.0.0.1', r));
+const base = `http://127.0.0.1:${server.address().port}${SUB}/`;
+const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--no-first-run'] });
+const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
+const page = await context.newPage();
+const errors = [];
+page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+await page.goto(base, { waitUntil: 'load' });
+await page.waitForFunction(() => document.querySelector('#status')?.dataset.warm === '1', null, { timeout: 30000 });
+const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.floor(p * (s.length - 1) + 0.5))]; };
+const summarise = (samples) => {
+  const c = samples.map((x) => x.c), d = samples.map((x) => x.d), t = samples.map((x) => x.c + x.d);
+  const det = {};
+  for (const s of samples) for (const kv of (s.detail || '').split(',').filter(Boolean)) { const [k, v] = kv.split('='); (det[k] ||= []).push(Number(v)); }
+  const detail = Object.fromEntries(Object.entries(det).map(([k, v]) => [k, { n: v.length, med: q(v, 0.5), max: Math.max(...v) }]));
+  return { moves: samples.length, compute_median_ms: q(c, 0.5), compute_worst_ms: Math.max(...c), draw_median_ms: q(d, 0.5), draw_worst_ms: Math.max(...d), total_median_ms: q(t, 0.5), total_worst_ms: Math.max(...t), detail };
+};
+const report = { scripted: {}, input_events: {} };
+const groups = { vehicle: 'vehicle.sprung_mass', lqr: 'lqr.q.0', pid: 'pid.body.kp', road: 'road.height', simulation: 'settling_band' };
+for (const [g, name] of Object.entries(process.env.SKIP_SCRIPTED ? {} : groups)) {
+  const samples = await page.evaluate(async ([name, moves]) => {
+    const s = document.querySelector(`input[name="${name}"][data-role=slider]`);
+    const st = document.querySelector('#status');
+    const lo = Number(s.min), hi = Number(s.max);
+    const out = [];
+    for (let i = 0; i < moves; i++) {
+      const before = Number(st.dataset.updates);
+      s.value = String(lo + (hi - lo) * (0.25 + 0.5 * ((i * 37) % 100) / 100));
+      s.dispatchEvent(new Event('input', { bubbles: true }));
+      for (let k = 0; k < 20 && Number(st.dataset.updates) === before; k++) await new Promise((r) => requestAnimationFrame(r));
+      out.push({ c: Number(st.dataset.computeMs), d: Number(st.dataset.drawMs), detail: st.dataset.detail });
+    }
+    return out;
+  }, [name, moves]);
+  report.scripted[g] = summarise(samples);
+}
+// The issue's method: real input events (mouse clicks on the slider), 40 per slider, 30–70 % of the range.
+for (const name of ['lqr.q.0', 'vehicle.sprung_mass', 'pid.body.kp']) {
+  const sel = `input[name="${name}"][data-role=slider]`;
+  await page.locator(sel).scrollIntoViewIfNeeded();
+  const box = await page.locator(sel).boundingBox();
+  const samples = [];
+  for (let i = 0; i < Number(process.env.INPUT_MOVES || 40); i++) {
+    const before = await page.evaluate(() => Number(document.querySelector('#status').dataset.updates));
+    const f = 0.3 + 0.4 * ((i * 37) % 40) / 40;
+    await page.mouse.click(box.x + box.width * f, box.y + box.height / 2);
+    await page.waitForFunction((b) => Number(document.querySelector('#status').dataset.updates) > b, before, { timeout: 5000 }).catch(() => {});
+    samples.push(await page.evaluate(() => { const st = document.querySelector('#status'); return { c: Number(st.dataset.computeMs), d: Number(st.dataset.drawMs), detail: st.dataset.detail }; }));
+  }
+  report.input_events[name] = summarise(samples);
+}
+report.errors = errors;
+await browser.close(); server.close();
+const line = (k, g) => `${k.padEnd(22)} compute med ${g.compute_median_ms.toFixed(2)} worst ${g.compute_worst_ms.toFixed(2)} | draw med ${g.draw_median_ms.toFixed(2)} worst ${g.draw_worst_ms.toFixed(2)} | total med ${g.total_median_ms.toFixed(2)} worst ${g.total_worst_ms.toFixed(2)}  ${Object.entries(g.detail).map(([k, v]) => `${k}:${v.med.toFixed(2)}/${v.max.toFixed(1)}(${v.n})`).join(' ')}`;
+for (const [k, g] of Object.entries(report.scripted)) console.log('scripted ' + line(k, g));
+for (const [k, g] of Object.entries(report.input_events)) console.log('input    ' + line(k, g));
+if (errors.length) console.log('errors', errors);
+if (out) fs.writeFileSync(out, JSON.stringify(report, null, 2));
