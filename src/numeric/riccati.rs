@@ -5,9 +5,10 @@
 //! determinant scaling gives a first stabilising P; Newton–Kleinman steps in correction form (ΔP from a
 //! Lyapunov equation in the closed loop, driven by the current residual) then refine it to working
 //! precision. This is done in up to four attempts, each accepted only by the test below:
-//! 1. on the problem as given (a Kronecker-form Lyapunov solve in each step, stopping at the first step
-//!    that does not lower the relative residual): the paper's cases, and every problem this solved
-//!    before the later attempts were added, are solved here, to the same bits;
+//! 1. on the problem as given (each Lyapunov equation solved on its n(n+1)/2 symmetric unknowns by LU,
+//!    stopping at the first step that does not lower the relative residual), on column-major buffers
+//!    with no allocation inside a loop: the paper's cases, and every problem this solved before the
+//!    later attempts were added, are solved here;
 //! 2. if attempt 1 gave a P that fails the test, that P refined on an exactly scaled problem: the state
 //!    balanced by a diagonal similarity D (powers of 2, from A), and Q, R multiplied by a common power
 //!    of 2 α so that ‖αDQD‖ ≈ ‖D⁻¹GD⁻¹/α‖ (which leaves K unchanged and P scaled by α); the refinement
@@ -38,9 +39,25 @@ use nalgebra::{Complex, DMatrix, DVector};
 use crate::error::{Error, Result};
 use crate::numeric::all_finite;
 use crate::numeric::eigen::{eigenvalues, MAX_ENTRY};
-use crate::numeric::lyapunov::lyapunov;
 use crate::numeric::memo;
 use crate::numeric::sylvester::{lyapunov_schur, RealSchur};
+use sign::{hamiltonian, p_from_sign, sign_function};
+
+/// Calls `$f(order, args…)` with the order a constant natively for the quarter car's 4 states (its
+/// kernels then unroll), else the run-time `$n`: one body, so the same arithmetic and bits either way.
+macro_rules! with_order {
+    ($n:expr, $($f:ident)::+($($arg:expr),*)) => {{
+        #[cfg(not(target_arch = "wasm32"))]
+        let value = if $n == 4 {
+            $($f)::+(dense::Fixed::<4>, $($arg),*)
+        } else {
+            $($f)::+($n, $($arg),*)
+        };
+        #[cfg(target_arch = "wasm32")]
+        let value = $($f)::+($n, $($arg),*);
+        value
+    }};
+}
 
 /// Largest backward error η (see the module docs) of an accepted solution.
 const ACCEPT_RESIDUAL: f64 = 1e-9;
@@ -160,12 +177,32 @@ fn residual(
     q: &DMatrix<f64>,
     p: &DMatrix<f64>,
 ) -> (DMatrix<f64>, f64) {
-    let atp = a.transpose() * p;
-    let pa = p * a;
-    let pgp = p * g * p;
-    let scale = norm1(&atp) + norm1(&pa) + norm1(&pgp) + norm1(q);
-    let mut r = &atp + &pa - &pgp + q;
-    r = (&r + r.transpose()) * 0.5;
+    with_order!(a.nrows(), residual_in(a, g, q, p))
+}
+
+fn residual_in<O: dense::Order>(
+    order: O,
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    p: &DMatrix<f64>,
+) -> (DMatrix<f64>, f64) {
+    let n = order.get();
+    let mut work = vec![0.0; 4 * n * n];
+    let (atp, rest) = work.split_at_mut(n * n);
+    let (pa, rest) = rest.split_at_mut(n * n);
+    let (gp, pgp) = rest.split_at_mut(n * n);
+    let (a, g, p, q) = (a.as_slice(), g.as_slice(), p.as_slice(), q.as_slice());
+    dense::mul_tn(order, a, p, atp);
+    dense::mul(order, p, a, pa);
+    dense::mul(order, g, p, gp);
+    dense::mul(order, p, gp, pgp);
+    let scale = dense::norm1(order, atp)
+        + dense::norm1(order, pa)
+        + dense::norm1(order, pgp)
+        + dense::norm1(order, q);
+    let at = |k: usize| ((atp[k] + pa[k]) - pgp[k]) + q[k];
+    let r = DMatrix::from_fn(n, n, |i, j| (at(i + j * n) + at(j + i * n)) * 0.5);
     (r, scale)
 }
 
@@ -178,118 +215,36 @@ fn backward_error(
     p: &DMatrix<f64>,
     r: &DMatrix<f64>,
 ) -> f64 {
-    let (aa, pa, ga) = (a.abs(), p.abs(), g.abs());
-    let size =
-        norm1(&(aa.transpose() * &pa)) + norm1(&(&pa * &aa)) + norm1(&(&pa * &ga * &pa)) + norm1(q);
-    norm1(r) / size.max(f64::MIN_POSITIVE)
+    with_order!(a.nrows(), backward_error_in(a, g, q, p, r))
 }
 
-/// The matrix sign function by scaled Newton iteration. Returns the sign and the iteration count.
-///
-/// It stops when an iteration changes Z by at most 1e-13 of its size; with `stop_at_floor` also when the
-/// relative change, once below 1e-6, no longer decreases (the rounding floor of an ill-conditioned
-/// Hamiltonian: the Newton–Kleinman refinement that follows needs only a stabilising start).
-///
-/// Natively the iteration runs on stack matrices for the 8×8 Hamiltonian of the quarter car (4
-/// states), and on heap matrices otherwise (and always in the wasm, where the second copy would cost
-/// size): one generic body, so both do the same arithmetic in the same order, to the same bits.
-fn sign_function(h: &DMatrix<f64>, stop_at_floor: bool) -> Result<(DMatrix<f64>, usize)> {
-    #[cfg(not(target_arch = "wasm32"))]
-    if h.nrows() == 8 && h.ncols() == 8 {
-        let z = nalgebra::SMatrix::<f64, 8, 8>::from_iterator(h.iter().cloned());
-        let (w, it) = sign_iteration(z, stop_at_floor)?;
-        return Ok((DMatrix::from_column_slice(8, 8, w.as_slice()), it));
+fn backward_error_in<O: dense::Order>(
+    order: O,
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    p: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> f64 {
+    let n = order.get();
+    let mut work = vec![0.0; 5 * n * n];
+    let (aa, rest) = work.split_at_mut(n * n);
+    let (pa, rest) = rest.split_at_mut(n * n);
+    let (ga, rest) = rest.split_at_mut(n * n);
+    let (x, y) = rest.split_at_mut(n * n);
+    for (to, from) in [(&mut *aa, a), (&mut *pa, p), (&mut *ga, g)] {
+        for (t, f) in to.iter_mut().zip(from.iter()) {
+            *t = f.abs();
+        }
     }
-    sign_iteration(h.clone(), stop_at_floor)
-}
-
-fn sign_iteration<D: nalgebra::Dim + nalgebra::DimMin<D, Output = D>>(
-    mut z: nalgebra::OMatrix<f64, D, D>,
-    stop_at_floor: bool,
-) -> Result<(nalgebra::OMatrix<f64, D, D>, usize)>
-where
-    nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<D, D>
-        + nalgebra::allocator::Allocator<D>
-        + nalgebra::allocator::Allocator<nalgebra::DimMinimum<D, D>>,
-{
-    let n2 = z.nrows();
-    let mut last_change = f64::INFINITY;
-    const MAX_IT: usize = 100;
-    for it in 1..=MAX_IT {
-        let lu = z.clone().lu();
-        let det = lu.determinant();
-        let zinv = lu
-            .try_inverse()
-            .ok_or_else(|| Error::NoStabilisingSolution {
-                reason: "the Hamiltonian is singular (an eigenvalue at 0)".into(),
-            })?;
-        let c = if det.is_finite() && det != 0.0 {
-            det.abs().powf(1.0 / n2 as f64)
-        } else {
-            1.0
-        };
-        let next = (&z / c + &zinv * c) * 0.5;
-        if next.iter().any(|v| !v.is_finite()) {
-            return Err(Error::NoStabilisingSolution {
-                reason: "the sign iteration diverged".into(),
-            });
-        }
-        let diff = &next - &z;
-        let change = column_norm1(diff.column_iter());
-        let size = column_norm1(next.column_iter());
-        z = next;
-        if change <= 1e-13 * size {
-            return Ok((z, it));
-        }
-        let relative = change / size;
-        if stop_at_floor && relative <= 1e-6 && relative >= last_change {
-            return Ok((z, it));
-        }
-        last_change = relative;
-        // Once close, stop scaling is implicit: c → 1 as Z → sign(H).
-    }
-    Err(Error::NoStabilisingSolution {
-        reason: "the Hamiltonian has eigenvalues on or near the imaginary axis".into(),
-    })
-}
-
-/// The 1-norm (largest column sum of absolute values) of a matrix given by its columns.
-fn column_norm1<'a, C: IntoIterator<Item = T>, T: IntoIterator<Item = &'a f64>>(columns: C) -> f64 {
-    columns
-        .into_iter()
-        .map(|c| c.into_iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0, f64::max)
-}
-
-/// The Hamiltonian [[A, −G], [−Q, −Aᵀ]].
-fn hamiltonian(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> DMatrix<f64> {
-    let n = a.nrows();
-    let mut h = DMatrix::<f64>::zeros(2 * n, 2 * n);
-    h.view_mut((0, 0), (n, n)).copy_from(a);
-    h.view_mut((0, n), (n, n)).copy_from(&(-g));
-    h.view_mut((n, 0), (n, n)).copy_from(&(-q));
-    h.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
-    h
-}
-
-/// P from W = sign(H): the least-squares solution of [W12; W22 + I] P = −[W11 + I; W21], symmetrised.
-fn p_from_sign(w: &DMatrix<f64>, n: usize) -> Result<DMatrix<f64>> {
-    let mut lhs = DMatrix::<f64>::zeros(2 * n, n);
-    let mut rhs = DMatrix::<f64>::zeros(2 * n, n);
-    lhs.view_mut((0, 0), (n, n))
-        .copy_from(&w.view((0, n), (n, n)));
-    lhs.view_mut((n, 0), (n, n))
-        .copy_from(&(w.view((n, n), (n, n)) + DMatrix::<f64>::identity(n, n)));
-    rhs.view_mut((0, 0), (n, n))
-        .copy_from(&(-(w.view((0, 0), (n, n)) + DMatrix::<f64>::identity(n, n))));
-    rhs.view_mut((n, 0), (n, n))
-        .copy_from(&(-w.view((n, 0), (n, n))));
-    let svd = lhs.svd(true, true);
-    let p = svd.solve(&rhs, 1e-14).map_err(|e| Error::Numerical {
-        what: "Riccati equation".into(),
-        reason: e.to_string(),
-    })?;
-    Ok((&p + p.transpose()) * 0.5)
+    dense::mul_tn(order, aa, pa, x);
+    let mut size = dense::norm1(order, x);
+    dense::mul(order, pa, aa, x);
+    size += dense::norm1(order, x);
+    dense::mul(order, ga, pa, y);
+    dense::mul(order, pa, y, x);
+    size += dense::norm1(order, x) + dense::norm1(order, q.as_slice());
+    dense::norm1(order, r.as_slice()) / size.max(f64::MIN_POSITIVE)
 }
 
 /// A candidate P and what it took.
@@ -297,6 +252,8 @@ struct Attempt {
     p: DMatrix<f64>,
     sign_iterations: usize,
     newton_steps: usize,
+    /// [`residual`] of `p`, when the attempt computed it.
+    residual: Option<(DMatrix<f64>, f64)>,
 }
 
 /// Attempt 1: the sign function and up to 30 refinement steps on the problem as given, stopping at the
@@ -312,7 +269,7 @@ fn unscaled(
     let (w, sign_iterations) = sign_function(&hamiltonian(a, g, q), false)?;
     let mut p = p_from_sign(&w, n)?;
     let mut newton_steps = 0;
-    let (mut res, scale) = residual(a, g, q, &p);
+    let (mut res, mut scale) = residual(a, g, q, &p);
     let mut rel = norm1(&res) / scale.max(f64::MIN_POSITIVE);
     for _ in 0..30 {
         if rel <= 1e-15 {
@@ -320,10 +277,11 @@ fn unscaled(
         }
         let k = r_inv_bt * &p;
         let f = a - b * &k;
-        let dp = match lyapunov(&f, &res) {
-            Ok(dp) => dp,
-            Err(_) => break,
+        let Some(dp) = with_order!(n, dense::lyapunov_symmetric(f.as_slice(), res.as_slice()))
+        else {
+            break;
         };
+        let dp = DMatrix::from_vec(n, n, dp);
         let candidate = &p + &dp;
         let (cres, cscale) = residual(a, g, q, &candidate);
         let crel = norm1(&cres) / cscale.max(f64::MIN_POSITIVE);
@@ -334,12 +292,14 @@ fn unscaled(
         newton_steps += 1;
         p = candidate;
         res = cres;
+        scale = cscale;
         rel = crel;
     }
     Ok(Attempt {
         p,
         sign_iterations,
         newton_steps,
+        residual: Some((res, scale)),
     })
 }
 
@@ -529,6 +489,7 @@ fn refine_first(s: &Scaled, p: &DMatrix<f64>) -> Result<Attempt> {
         p: s.unscale(&p),
         sign_iterations: 0,
         newton_steps,
+        residual: None,
     })
 }
 
@@ -541,6 +502,7 @@ fn scaled_from_sign(s: &Scaled) -> Result<Attempt> {
         p: s.unscale(&p),
         sign_iterations,
         newton_steps,
+        residual: None,
     })
 }
 
@@ -562,6 +524,7 @@ fn scaled_from_zero(s: &Scaled) -> Result<Attempt> {
         p: s.unscale(&p),
         sign_iterations: 0,
         newton_steps,
+        residual: None,
     })
 }
 
@@ -582,8 +545,9 @@ fn accept(
         p,
         sign_iterations,
         newton_steps,
+        residual: computed,
     } = attempt;
-    let (res, scale) = residual(a, g, q, &p);
+    let (res, scale) = computed.unwrap_or_else(|| residual(a, g, q, &p));
     let rel = norm1(&res) / scale.max(f64::MIN_POSITIVE);
     let eta = backward_error(a, g, q, &p, &res);
     let measure = if legacy { rel.max(eta) } else { eta };
@@ -752,5 +716,7 @@ pub fn care_cross(
     Ok(sol)
 }
 
+mod dense;
+mod sign;
 #[cfg(test)]
 mod tests;
