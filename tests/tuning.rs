@@ -409,3 +409,31 @@ fn tune_pid_with_one_loop_tunes_only_that_loop() {
     assert!(rel(r.j_pid_tuned, jq) <= 1e-6, "{} vs {jq}", r.j_pid_tuned);
     assert!(r.j_bound <= r.j_pid_tuned);
 }
+
+#[test]
+fn the_pages_schedule_of_slices_and_prune_steps_gives_the_clis_result_bit_for_bit() {
+    // The page runs one slice per call, then one prune term per frame (each at most one cost
+    // evaluation), then `tuned`; `tune` runs everything at once.
+    let s = Scenario::default();
+    let whole = tune::tune(&s).unwrap();
+    let mut t = tune::Tuner::new(&s).unwrap();
+    while !t.step(1) {}
+    let mut prune_calls = 0;
+    loop {
+        let before = t.evaluations;
+        let done = t.prune_step();
+        assert!(
+            t.evaluations - before <= 1,
+            "a prune step evaluates at most once"
+        );
+        prune_calls += 1;
+        if done {
+            break;
+        }
+    }
+    assert!(prune_calls <= 6, "{prune_calls} prune steps for 6 terms");
+    let (pid, j) = t.tuned().unwrap();
+    assert_eq!(j.to_bits(), whole.j_pid_tuned.to_bits());
+    assert_eq!(tune::gains_of(&pid), tune::gains_of(&whole.pid));
+    assert_eq!(t.evaluations, whole.evaluations);
+}

@@ -539,7 +539,10 @@ mod tests {
                     return 0.0;
                 }
                 let tone = |f: f64, a: f64| a * libm::sin(2.0 * std::f64::consts::PI * f * t);
-                tone(0.3, 2.0) + tone(4.0, 1.0) + tone(40.0, 0.3) + tone(150.0, 0.1)
+                tone(0.3, 2.0)
+                    + tone(4.0, 1.0)
+                    + tone(40.0, 0.3)
+                    + tone(150.0, 0.1)
                     + if t > 1.0 { 0.7 } else { 0.0 }
             })
             .collect()

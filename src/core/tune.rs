@@ -130,6 +130,8 @@ pub struct Tuner {
     round_best: f64,
     pub evaluations: usize,
     finished: bool,
+    /// The terms [`Tuner::prune_step`] has tried (0…6).
+    pruned: usize,
 }
 
 /// The gains with the `active` terms at 10^x and every other term off.
@@ -173,6 +175,7 @@ impl Tuner {
             round_best: f64::INFINITY,
             evaluations: 0,
             finished: false,
+            pruned: 0,
         };
         // Each guess at three scales (a decade down, as given, a decade up): the cost's scale varies
         // with the weighting, and Nelder–Mead only refines locally.
@@ -292,24 +295,32 @@ impl Tuner {
     /// Switches off every term whose removal does not raise J by more than 1e-9 relative (a gain that
     /// log space drove towards 0, which would otherwise keep a needless filter or integrator state).
     fn prune(&mut self) {
+        while !self.prune_step() {}
+    }
+
+    /// One term of [`Tuner::prune`] (the terms in order, each tried on the result of the ones
+    /// before): at most one cost evaluation. Returns whether pruning is complete. The page prunes one
+    /// term per frame; the result is that of `prune`, to the bit.
+    pub fn prune_step(&mut self) -> bool {
         let Some((mut g, mut j)) = self.best else {
-            return;
+            return true;
         };
-        for i in 0..6 {
-            if g[i] == 0.0 {
-                continue;
-            }
-            let mut t = g;
-            t[i] = 0.0;
-            self.evaluations += 1;
-            if let Some(jt) = pid_cost(&self.scenario, &with_gains(&self.scenario.pid, &t)) {
-                if jt <= j * (1.0 + 1e-9) {
-                    g = t;
-                    j = jt.min(j);
-                }
+        let Some(i) = (self.pruned..6).find(|&i| g[i] != 0.0) else {
+            self.pruned = 6;
+            return true;
+        };
+        self.pruned = i + 1;
+        let mut t = g;
+        t[i] = 0.0;
+        self.evaluations += 1;
+        if let Some(jt) = pid_cost(&self.scenario, &with_gains(&self.scenario.pid, &t)) {
+            if jt <= j * (1.0 + 1e-9) {
+                g = t;
+                j = jt.min(j);
             }
         }
         self.best = Some((g, j));
+        self.pruned == 6
     }
 
     /// The fraction of the evaluation budget used (1 when done).

@@ -3,6 +3,8 @@
 //! ([`pair`]). Which controls exist and how a slider maps to a value is in
 //! [`crate::present::controls`].
 
+use std::collections::HashMap;
+
 use web_sys::Element;
 
 use super::dom::{as_input, as_select, attr_sel, query, query_all};
@@ -76,24 +78,47 @@ pub(super) fn show_relevant(root: &Element, w: Weighting) {
     }
 }
 
-/// Shows `scenario` in every control.
+/// Shows `scenario` in every control. The controls are found in one query, and a control that shows
+/// its value already is left alone (loading tuned gains changes a few of ~70 controls).
 pub(super) fn write_controls(root: &Element, scenario: &Scenario) {
     show_relevant(root, scenario.lqr.weighting);
+    let mut by_name: HashMap<String, Vec<Element>> = HashMap::new();
+    for el in query_all(root, "[name]") {
+        if let Some(name) = el.get_attribute("name") {
+            by_name.entry(name).or_default().push(el);
+        }
+    }
     for spec in controls::all_specs() {
-        let Some(value) = controls::get(scenario, spec.path) else {
+        let (Some(value), Some(elements)) =
+            (controls::get(scenario, spec.path), by_name.get(spec.path))
+        else {
             continue;
         };
-        for el in query_all(root, &attr_sel("name", spec.path)) {
-            match (&value, as_input(&el), as_select(&el)) {
+        for el in elements {
+            match (&value, as_input(el), as_select(el)) {
                 (Raw::Number(v), Some(input), _) => {
                     if el.get_attribute("data-role").as_deref() == Some("slider") {
-                        input.set_value_as_number(controls::slider_position(&spec.kind, *v));
+                        let position = controls::slider_position(&spec.kind, *v);
+                        if input.value_as_number() != position {
+                            input.set_value_as_number(position);
+                        }
                     } else {
-                        input.set_value(&exact_text(*v));
+                        let text = exact_text(*v);
+                        if input.value() != text {
+                            input.set_value(&text);
+                        }
                     }
                 }
-                (Raw::Bool(b), Some(input), _) => input.set_checked(*b),
-                (Raw::Text(t), _, Some(select)) => select.set_value(t),
+                (Raw::Bool(b), Some(input), _) => {
+                    if input.checked() != *b {
+                        input.set_checked(*b);
+                    }
+                }
+                (Raw::Text(t), _, Some(select)) => {
+                    if select.value() != *t {
+                        select.set_value(t);
+                    }
+                }
                 _ => {}
             }
         }

@@ -16,7 +16,7 @@ use crate::present::element_ids::ElementId;
 use crate::present::tuning::progress_text;
 
 /// Milliseconds of tuning per frame, at most (see [`tick`]).
-const TUNE_BUDGET_MS: f64 = 10.0;
+const TUNE_BUDGET_MS: f64 = 8.0;
 /// Cost evaluations per slice: the tuner does at least one Nelder–Mead iteration or new simplex.
 const SLICE: usize = 1;
 /// The most cost evaluations one slice can take: a new simplex over six gains (its start and seven
@@ -91,8 +91,8 @@ pub(super) fn tick(st: &Rc<RefCell<State>>) {
     let mut s = st.borrow_mut();
     let root = s.root.clone();
     let start = dom::now_ms();
-    // Each frame does one thing, so that none is long: tuning slices; then pruning the result;
-    // then loading it into the controls; then its update, staged (see `app::run_update`).
+    // Each frame does one thing, so that none is long: tuning slices; then pruning the result, a term
+    // per frame; then loading it into the controls; then its update, staged (see `app::run_update`).
     if let Some(scenario) = s.tune_load.take() {
         s.stage_next = true;
         drop(s);
@@ -122,6 +122,13 @@ pub(super) fn tick(st: &Rc<RefCell<State>>) {
         }
         record_tick(&root, dom::now_ms() - start, false);
         return;
+    }
+    // Pruning: one term (one cost evaluation) per frame.
+    if let Some((_, tuner)) = s.tuner.as_mut() {
+        if !tuner.prune_step() {
+            record_tick(&root, dom::now_ms() - start, false);
+            return;
+        }
     }
     let Some((mut scenario, mut tuner)) = s.tuner.take() else {
         return;
