@@ -14,8 +14,9 @@ fi
 for f in "$TRUNK_STAGING_DIR"/*.wasm; do
   [ -e "$f" ] || continue
   before=$(stat -c %s "$f")
-  # The features rustc enables by default for wasm32-unknown-unknown (wasm-bindgen relies on reference types).
-  "$opt" -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
+  # The features rustc enables by default for wasm32-unknown-unknown (wasm-bindgen relies on reference types),
+  # and SIMD (.cargo/config.toml enables simd128). --converge repeats -O3 until the size stops falling.
+  "$opt" -O3 --converge --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
     --enable-reference-types --enable-multivalue "$f" -o "$f.opt"
   mv "$f.opt" "$f"
   echo "post-build: $("$opt" --version) -O3 $(basename "$f"): $before -> $(stat -c %s "$f") bytes" >&2

@@ -79,7 +79,9 @@ pub(super) fn show_relevant(root: &Element, w: Weighting) {
 }
 
 /// Shows `scenario` in every control. The controls are found in one query, and a control that shows
-/// its value already is left alone (loading tuned gains changes a few of ~70 controls).
+/// its value already is left alone: a number whose box holds its exact text keeps its slider too (a
+/// slider's position is rounded to its step, and setting one costs about 0.25 ms in Chromium; loading
+/// tuned gains changes 6 of ~70 controls).
 pub(super) fn write_controls(root: &Element, scenario: &Scenario) {
     show_relevant(root, scenario.lqr.weighting);
     let mut by_name: HashMap<String, Vec<Element>> = HashMap::new();
@@ -88,37 +90,35 @@ pub(super) fn write_controls(root: &Element, scenario: &Scenario) {
             by_name.entry(name).or_default().push(el);
         }
     }
+    let is_number_box = |el: &Element| el.get_attribute("data-role").as_deref() == Some("number");
     for spec in controls::all_specs() {
         let (Some(value), Some(elements)) =
             (controls::get(scenario, spec.path), by_name.get(spec.path))
         else {
             continue;
         };
+        if let Raw::Number(v) = value {
+            let text = exact_text(v);
+            let mut boxes = elements.iter().filter(|el| is_number_box(el)).peekable();
+            if boxes.peek().is_some()
+                && boxes.all(|el| as_input(el).is_some_and(|i| i.value() == text))
+            {
+                continue;
+            }
+            for el in elements {
+                let Some(input) = as_input(el) else { continue };
+                if el.get_attribute("data-role").as_deref() == Some("slider") {
+                    input.set_value_as_number(controls::slider_position(&spec.kind, v));
+                } else {
+                    input.set_value(&text);
+                }
+            }
+            continue;
+        }
         for el in elements {
             match (&value, as_input(el), as_select(el)) {
-                (Raw::Number(v), Some(input), _) => {
-                    if el.get_attribute("data-role").as_deref() == Some("slider") {
-                        let position = controls::slider_position(&spec.kind, *v);
-                        if input.value_as_number() != position {
-                            input.set_value_as_number(position);
-                        }
-                    } else {
-                        let text = exact_text(*v);
-                        if input.value() != text {
-                            input.set_value(&text);
-                        }
-                    }
-                }
-                (Raw::Bool(b), Some(input), _) => {
-                    if input.checked() != *b {
-                        input.set_checked(*b);
-                    }
-                }
-                (Raw::Text(t), _, Some(select)) => {
-                    if select.value() != *t {
-                        select.set_value(t);
-                    }
-                }
+                (Raw::Bool(b), Some(input), _) if input.checked() != *b => input.set_checked(*b),
+                (Raw::Text(t), _, Some(select)) if select.value() != *t => select.set_value(t),
                 _ => {}
             }
         }
