@@ -1026,6 +1026,14 @@ async fn tune_pid_loads_the_tuned_gains_as_one_history_entry_and_the_cost_panel_
             break;
         }
     }
+    // The update that loads the gains is staged (a stage, a chart or the figures per frame): the
+    // figures, with the cost panel, come last.
+    for _ in 0..240 {
+        if panel_value(&root, "pid_tuned").is_some() {
+            break;
+        }
+        next_frame().await;
+    }
     frames(2).await;
     assert!(progressed, "no progress shown");
     assert_eq!(app.scenario().pid, want.pid);
