@@ -409,22 +409,51 @@ pub struct Comfort {
     pub working_space: f64,
 }
 
+/// The running sums of [`stats`]: Σy², Σy⁴, the peak |y| and the count.
+#[derive(Default)]
+struct Moments {
+    s2: f64,
+    s4: f64,
+    peak: f64,
+    count: usize,
+}
+
+impl Moments {
+    fn add(&mut self, v: f64) {
+        let v2 = v * v;
+        self.s2 += v2;
+        self.s4 += v2 * v2;
+        self.peak = self.peak.max(v.abs());
+        self.count += 1;
+    }
+
+    /// Whether y² or y⁴ overflowed (a response above about 1e77), so that the sums must be rescaled.
+    fn overflowed(&self) -> bool {
+        (!self.s2.is_finite() || !self.s4.is_finite()) && self.peak.is_finite() && self.peak > 0.0
+    }
+
+    /// RMS, peak and (Σ y⁴·dt)^¼ (of at least one sample).
+    fn figures(&self, dt: f64) -> (f64, f64, f64) {
+        (
+            (self.s2 / self.count as f64).sqrt(),
+            self.peak,
+            libm::pow(self.s4 * dt, 0.25),
+        )
+    }
+}
+
 /// RMS, peak |·| and fourth-power dose (Σ y⁴·dt)^¼ of `y`.
 fn stats(y: &[f64], dt: f64) -> (f64, f64, f64) {
     if y.is_empty() {
         return (0.0, 0.0, 0.0);
     }
-    let mut s2 = 0.0;
-    let mut s4 = 0.0;
-    let mut peak = 0.0f64;
+    let mut m = Moments::default();
     for v in y {
-        let v2 = v * v;
-        s2 += v2;
-        s4 += v2 * v2;
-        peak = peak.max(v.abs());
+        m.add(*v);
     }
-    if (!s2.is_finite() || !s4.is_finite()) && peak.is_finite() && peak > 0.0 {
-        // y² or y⁴ overflowed (a response above about 1e77): sum (y / peak)ⁿ instead.
+    if m.overflowed() {
+        // Sum (y / peak)ⁿ instead.
+        let peak = m.peak;
         let (mut r2, mut r4) = (0.0, 0.0);
         for v in y {
             let u = v / peak;
@@ -437,35 +466,27 @@ fn stats(y: &[f64], dt: f64) -> (f64, f64, f64) {
             peak * libm::pow(r4 * dt, 0.25),
         );
     }
-    ((s2 / y.len() as f64).sqrt(), peak, libm::pow(s4 * dt, 0.25))
+    m.figures(dt)
 }
 
 /// [`stats`] of the signal `u` weighted by `filter`, over the samples from index `from` on, in one pass
 /// that stores nothing: the same sums in the same order, so the same bits. Only when y² or y⁴
 /// overflows is the weighted signal stored, for [`stats`]'s scaled sums.
 fn weighted_stats(filter: &WkFilter, u: &[f64], from: usize) -> (f64, f64, f64) {
-    let (mut s2, mut s4, mut peak, mut count) = (0.0, 0.0, 0.0f64, 0usize);
+    let mut m = Moments::default();
     filter.each(u, |k, v| {
         if k >= from {
-            let v2 = v * v;
-            s2 += v2;
-            s4 += v2 * v2;
-            peak = peak.max(v.abs());
-            count += 1;
+            m.add(v);
         }
     });
-    if count == 0 {
+    if m.count == 0 {
         return (0.0, 0.0, 0.0);
     }
-    if (!s2.is_finite() || !s4.is_finite()) && peak.is_finite() && peak > 0.0 {
+    if m.overflowed() {
         let y = filter.run(u);
         return stats(&y[from..], filter.dt());
     }
-    (
-        (s2 / count as f64).sqrt(),
-        peak,
-        libm::pow(s4 * filter.dt(), 0.25),
-    )
+    m.figures(filter.dt())
 }
 
 /// The dynamic tyre load coefficient: the standard deviation of `force` over `window` (two passes: the
@@ -498,6 +519,7 @@ pub fn assess(t: &[f64], trace: &Trace, plant: &Vehicle, start: f64, filter: &Wk
     let dynamic_tyre_load = if plant.tyre_damping == 0.0 || x3.len() < 2 {
         // No damping (the paper's tyre): the force is the spring's alone, and its loops are tight.
         let (k, b) = (plant.tyre_stiffness, plant.tyre_damping);
+        // (+ b·0: the rate's term of the damped case, so that the sums have the same bits.)
         tyre_load(window, |i| k * x3[i] + b * 0.0, plant)
     } else {
         let force = |i: usize| -> f64 {

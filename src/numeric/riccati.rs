@@ -189,14 +189,8 @@ fn residual_in<O: dense::Order>(
 ) -> (DMatrix<f64>, f64) {
     let n = order.get();
     let mut work = vec![0.0; 4 * n * n];
-    let (atp, rest) = work.split_at_mut(n * n);
-    let (pa, rest) = rest.split_at_mut(n * n);
-    let (gp, pgp) = rest.split_at_mut(n * n);
-    let (a, g, p, q) = (a.as_slice(), g.as_slice(), p.as_slice(), q.as_slice());
-    dense::mul_tn(order, a, p, atp);
-    dense::mul(order, p, a, pa);
-    dense::mul(order, g, p, gp);
-    dense::mul(order, p, gp, pgp);
+    let [atp, pa, pgp] = residual_terms(order, a.as_slice(), g.as_slice(), p.as_slice(), &mut work);
+    let q = q.as_slice();
     let scale = dense::norm1(order, atp)
         + dense::norm1(order, pa)
         + dense::norm1(order, pgp)
@@ -204,6 +198,26 @@ fn residual_in<O: dense::Order>(
     let at = |k: usize| ((atp[k] + pa[k]) - pgp[k]) + q[k];
     let r = DMatrix::from_fn(n, n, |i, j| (at(i + j * n) + at(j + i * n)) * 0.5);
     (r, scale)
+}
+
+/// The products AᵀP, PA and P(GP) of the column-major n×n `a`, `g`, `p`, in `work` (4n²: they and
+/// GP): the terms of the residual, and, of |A|, |G|, |P|, those of its size in the backward error.
+fn residual_terms<'w, O: dense::Order>(
+    order: O,
+    a: &[f64],
+    g: &[f64],
+    p: &[f64],
+    work: &'w mut [f64],
+) -> [&'w [f64]; 3] {
+    let nn = order.get() * order.get();
+    let (atp, rest) = work.split_at_mut(nn);
+    let (pa, rest) = rest.split_at_mut(nn);
+    let (gp, pgp) = rest.split_at_mut(nn);
+    dense::mul_tn(order, a, p, atp);
+    dense::mul(order, p, a, pa);
+    dense::mul(order, g, p, gp);
+    dense::mul(order, p, gp, pgp);
+    [atp, pa, pgp]
 }
 
 /// The backward error η of P (see the module docs): ‖R(P)‖₁ over the size of what rounding makes of
@@ -226,24 +240,14 @@ fn backward_error_in<O: dense::Order>(
     p: &DMatrix<f64>,
     r: &DMatrix<f64>,
 ) -> f64 {
-    let n = order.get();
-    let mut work = vec![0.0; 5 * n * n];
-    let (aa, rest) = work.split_at_mut(n * n);
-    let (pa, rest) = rest.split_at_mut(n * n);
-    let (ga, rest) = rest.split_at_mut(n * n);
-    let (x, y) = rest.split_at_mut(n * n);
-    for (to, from) in [(&mut *aa, a), (&mut *pa, p), (&mut *ga, g)] {
-        for (t, f) in to.iter_mut().zip(from.iter()) {
-            *t = f.abs();
-        }
-    }
-    dense::mul_tn(order, aa, pa, x);
-    let mut size = dense::norm1(order, x);
-    dense::mul(order, pa, aa, x);
-    size += dense::norm1(order, x);
-    dense::mul(order, ga, pa, y);
-    dense::mul(order, pa, y, x);
-    size += dense::norm1(order, x) + dense::norm1(order, q.as_slice());
+    let nn = order.get() * order.get();
+    let abs = |m: &DMatrix<f64>| m.iter().map(|v| v.abs()).collect::<Vec<f64>>();
+    let (a_abs, g_abs, p_abs) = (abs(a), abs(g), abs(p));
+    let mut work = vec![0.0; 4 * nn];
+    let [atp, pa, pgp] = residual_terms(order, &a_abs, &g_abs, &p_abs, &mut work);
+    let size = dense::norm1(order, atp)
+        + dense::norm1(order, pa)
+        + (dense::norm1(order, pgp) + dense::norm1(order, q.as_slice()));
     dense::norm1(order, r.as_slice()) / size.max(f64::MIN_POSITIVE)
 }
 

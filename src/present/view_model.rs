@@ -8,12 +8,13 @@
 //! - the animation: playback time ([`advance`]), the sample shown at a time ([`sample_index`]) and the
 //!   quarter-car frames of that sample ([`car_frames`], [`exaggeration`]).
 
+use std::sync::Arc;
+
 use nalgebra::Complex;
 
 use crate::core::analysis::Analysis;
 use crate::core::freq::{self, FreqGrid, FreqResponse};
 use crate::core::lqr::LqrDesign;
-use crate::core::road;
 use crate::core::scenario::Scenario;
 use crate::core::sweep::{self, Sweep, SweepGrid};
 use crate::core::{Output, Suspension};
@@ -312,8 +313,9 @@ pub struct IncrementalSweep {
     key: Scenario,
     base: Scenario,
     design: LqrDesign,
-    zr: Vec<f64>,
-    t: Vec<f64>,
+    /// The analysis' road and sample times (shared, not copied).
+    zr: Arc<[f64]>,
+    t: Arc<[f64]>,
     values: Vec<f64>,
     /// The points computed so far.
     pub sweep: Sweep,
@@ -327,8 +329,7 @@ impl IncrementalSweep {
     pub fn new(a: &Analysis, grid: &SweepGrid) -> Result<IncrementalSweep> {
         grid.validate()?;
         let s = &a.scenario;
-        let zr = a.road.to_vec();
-        let t: Vec<f64> = (0..zr.len()).map(|k| road::sample_time(k, s.dt)).collect();
+        let (zr, t) = (a.road.clone(), a.t.clone());
         let values = grid.values();
         let n = values.len();
         let mk = || -> [Vec<f64>; 3] { std::array::from_fn(|_| Vec::with_capacity(n)) };

@@ -110,8 +110,7 @@ pub fn mount_with(
             st.borrow_mut().frame_requested = false;
             let updated = run_update(&st) || continue_job(&st) || {
                 let mut s = st.borrow_mut();
-                let budget = s.drawing.as_ref().map_or(FRAME_BUDGET_MS, |d| d.budget_ms);
-                continue_draw(&mut s, dom::now_ms() + budget)
+                continue_draw(&mut s, dom::now_ms() + FRAME_BUDGET_MS)
             };
             views_tick(&st, t, updated);
             if !updated {
@@ -207,11 +206,6 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
             job,
             compute_ms,
             engine_ms,
-            budget_ms: if follow_up {
-                FOLLOW_UP_BUDGET_MS
-            } else {
-                FRAME_BUDGET_MS
-            },
             next_frame: follow_up,
             fine: follow_up,
         });
@@ -239,7 +233,11 @@ fn continue_job(st: &Rc<RefCell<State>>) -> bool {
         return false;
     }
     let start = dom::now_ms();
-    let budget = pending.budget_ms;
+    let budget = if pending.fine {
+        FOLLOW_UP_BUDGET_MS
+    } else {
+        FRAME_BUDGET_MS
+    };
     let mut done = pending.job.progress() >= 1.0;
     let mut stages = 0;
     while !done && dom::now_ms() - start < budget {
@@ -271,7 +269,7 @@ fn continue_job(st: &Rc<RefCell<State>>) -> bool {
         &mut s,
         dom::now_ms() - compute_before,
         pending.engine_ms + finish_ms,
-        Some((pending.budget_ms, pending.fine)),
+        Some(pending.fine),
     );
     // Complete once the last chart is drawn (possibly in a later frame).
     s.drawing.is_none()
@@ -279,9 +277,8 @@ fn continue_job(st: &Rc<RefCell<State>>) -> bool {
 
 /// What follows a successful computation: remember the settings, draw, fill the figures, report.
 /// `t0` is when the computation started (for a staged run, now minus the sum of its slices); a staged
-/// run gives its milliseconds per frame and whether it is fine ([`PendingJob::fine`]), and draws a
-/// chart per frame.
-fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: Option<(f64, bool)>) {
+/// run gives whether it is fine ([`PendingJob::fine`]), and draws a chart per frame.
+fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: Option<bool>) {
     let root = s.root.clone();
     let Some(scenario) = s.engine.last().map(|a| a.scenario.clone()) else {
         return;
@@ -304,6 +301,7 @@ fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: Option<(f64, 
         }
     }
     s.views.invalidate();
+    let fine = staged == Some(true);
     s.drawing = Some(Drawing {
         times: UpdateTimes {
             compute_ms: t1 - t0,
@@ -312,12 +310,11 @@ fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: Option<(f64, 
             draw_ms: 0.0,
         },
         first,
-        budget_ms: staged.map_or(FRAME_BUDGET_MS, |(ms, _)| ms),
-        fine: staged.is_some_and(|(_, fine)| fine),
-        skip_frame: staged.is_some_and(|(_, fine)| fine),
+        fine,
+        skip_frame: fine,
         charts_done: false,
     });
-    if staged.is_some_and(|(_, fine)| fine) {
+    if fine {
         // Its charts start in the next frame (the frame callback's draw call skips this one).
         return;
     }

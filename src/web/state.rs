@@ -36,12 +36,11 @@ pub(super) struct PendingJob {
     pub job: Job,
     pub compute_ms: f64,
     pub engine_ms: f64,
-    /// Milliseconds of stages per frame.
-    pub budget_ms: f64,
     /// Start in the next frame (the one that began it has done its share).
     pub next_frame: bool,
-    /// One thing per frame: stages, then the commit alone, then each chart, then the figures (the
-    /// update that loads tuned gains); otherwise as much as the budget allows.
+    /// One thing per frame: stages (a smaller budget of them per frame), then the commit alone, then each
+    /// chart, then the figures (the update that loads tuned gains); otherwise as much as the budget
+    /// allows.
     pub fine: bool,
 }
 
@@ -51,8 +50,6 @@ pub(super) struct Drawing {
     pub times: UpdateTimes,
     /// The app's first update (it fills the figures before drawing).
     pub first: bool,
-    /// Milliseconds of drawing per frame (a staged update draws a chart at a time).
-    pub budget_ms: f64,
     /// One chart per frame, and the figures in a frame of their own (see [`PendingJob::fine`]).
     pub fine: bool,
     /// Draw nothing in this frame (its job was committed in it).

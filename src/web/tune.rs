@@ -37,7 +37,8 @@ fn show(root: &Element, progress: Option<f64>) {
 }
 
 /// Records the work of one tuning frame in `#tune-progress`: `data-tick-ms` (this frame) and
-/// `data-tick-max-ms` (the longest of this run; `reset` starts a run). The page check reads them: a
+/// `data-tick-max-ms` (the longest of this run; `reset` starts a run, and empties `data-follow-up-ms`,
+/// see [`watch_frame`]). The page check reads them: a
 /// frame's own work, apart from what else the machine does.
 fn record_tick(root: &Element, ms: f64, reset: bool) {
     if let Some(p) = query(root, &ElementId::TuneProgress.selector()) {
@@ -50,6 +51,9 @@ fn record_tick(root: &Element, ms: f64, reset: bool) {
         };
         let _ = p.set_attribute("data-tick-ms", &format!("{ms:.2}"));
         let _ = p.set_attribute("data-tick-max-ms", &format!("{:.2}", before.max(ms)));
+        if reset {
+            let _ = p.set_attribute("data-follow-up-ms", "");
+        }
     }
 }
 
@@ -67,9 +71,6 @@ pub(super) fn on_click(st: &Rc<RefCell<State>>, target: &Element) -> bool {
                     s.tune_work = (0.0, 0);
                     show(&root, Some(0.0));
                     record_tick(&root, 0.0, true);
-                    if let Some(p) = query(&root, &ElementId::TuneProgress.selector()) {
-                        let _ = p.set_attribute("data-follow-up-ms", "");
-                    }
                 }
                 Err(e) => status::show_errors(&root, &[FieldError::from(e)]),
             }
