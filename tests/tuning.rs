@@ -412,12 +412,36 @@ fn tune_pid_with_one_loop_tunes_only_that_loop() {
 
 #[test]
 fn the_pages_schedule_of_slices_and_prune_steps_gives_the_clis_result_bit_for_bit() {
-    // The page runs one slice per call, then one prune term per frame (each at most one cost
-    // evaluation), then `tuned`; `tune` runs everything at once.
+    // The page runs a few cost evaluations per frame (`step_within`, cutting iterations short and
+    // replaying them), then one prune term per frame (each at most one cost evaluation), then
+    // `tuned`; `tune` runs everything at once. Frames of 1, 2 and 3 evaluations cut every kind of
+    // iteration (a new simplex of up to 8 evaluations, a shrink) at every point.
     let s = Scenario::default();
     let whole = tune::tune(&s).unwrap();
     let mut t = tune::Tuner::new(&s).unwrap();
-    while !t.step(1) {}
+    let mut frames = 0usize;
+    loop {
+        let (before, allowed) = (t.computed, 1 + frames % 3);
+        let mut asked = 0;
+        let done = t.step_within(|| {
+            asked += 1;
+            asked < allowed
+        });
+        let computed = t.computed - before;
+        assert!(
+            computed <= allowed,
+            "a frame allowed {allowed} evaluations computed {computed}"
+        );
+        assert!(done || computed >= 1, "a frame makes progress");
+        frames += 1;
+        if done {
+            break;
+        }
+    }
+    assert!(
+        t.computed <= t.evaluations,
+        "replayed evaluations are not computed again"
+    );
     let mut prune_calls = 0;
     loop {
         let before = t.evaluations;

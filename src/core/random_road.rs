@@ -45,7 +45,7 @@ use crate::core::Output;
 use crate::core::Suspension;
 use crate::error::{Error, Result};
 use crate::numeric::eigen::eigenvalues;
-use crate::numeric::sylvester::{lyapunov_schur, sylvester, RealSchur};
+use crate::numeric::sylvester::{lyapunov_schur, rank_one_forms, RealSchur};
 
 /// The road filter's corner, cycles/m.
 pub const N_C: f64 = 0.011;
@@ -136,13 +136,16 @@ pub struct RoadFigures {
 /// With it the Wk term costs no Lyapunov solve per design: the weighted variance cᵀX_ww c, where
 /// A_w X_ww + X_ww A_wᵀ + M = 0 and M = b vᵀ + v bᵀ, equals tr(M Y) = 2 (Y b)·v for the adjoint
 /// (observability) Gramian Y of the filter, A_wᵀ Y + Y A_w + c cᵀ = 0, which is the filter's own.
+///
+/// The cross term's Sylvester solve needs only two bilinear forms of its solution
+/// ([`rank_one_forms`]), so b, c and Y·b are kept in the Schur basis of A_w.
 struct Wk {
-    b: DVector<f64>,
-    c: DVector<f64>,
     d: f64,
     schur: RealSchur,
-    /// Y·b, Y the adjoint Gramian above.
-    yb: DVector<f64>,
+    /// Uᵀb, Uᵀc and Uᵀ(Y·b): U the Schur vectors of A_w, Y the adjoint Gramian above.
+    ub: DVector<f64>,
+    uc: DVector<f64>,
+    uyb: DVector<f64>,
 }
 
 fn wk() -> Result<&'static Wk> {
@@ -150,12 +153,13 @@ fn wk() -> Result<&'static Wk> {
     WK.get_or_init(|| {
         let (a, b, c, d) = wk_state_space();
         let y = lyapunov_schur(&RealSchur::new(&a.transpose())?, &(&c * c.transpose()))?;
+        let schur = RealSchur::new(&a)?;
         Ok(Wk {
-            yb: &y * &b,
-            b,
-            c,
+            ub: schur.u.tr_mul(&b),
+            uc: schur.u.tr_mul(&c),
+            uyb: schur.u.tr_mul(&(&y * &b)),
             d,
-            schur: RealSchur::new(&a)?,
+            schur,
         })
     })
     .as_ref()
@@ -258,12 +262,16 @@ pub fn figures_with_noise(
     // The Wk filter on the body acceleration.
     let wk = wk()?;
     let ca = row(Output::BodyAccel);
-    let xpp_ca = &xpp * &ca;
-    let xwp = sylvester(&wk.schur, &fp_schur, &(&wk.b * xpp_ca.transpose()))?;
-    let v = &xwp * &ca;
-    let aw2 = 2.0 * wk.yb.dot(&v)
-        + 2.0 * wk.d * wk.c.dot(&v)
-        + wk.d * wk.d * variances[Output::BodyAccel.index()];
+    // v = X_wp·c_a, X_wp the filter/loop cross covariance: A_w X_wp + X_wp Fpᵀ + b (X_pp c_a)ᵀ = 0.
+    let [ybv, cv] = rank_one_forms(
+        &wk.schur,
+        &fp_schur,
+        &wk.ub,
+        &(&xpp * &ca),
+        [&wk.uyb, &wk.uc],
+        &ca,
+    )?;
+    let aw2 = 2.0 * ybv + 2.0 * wk.d * cv + wk.d * wk.d * variances[Output::BodyAccel.index()];
     let state_cost: f64 = (0..4).map(|i| cost.state[i] * xpp[(i, i)]).sum();
     let output_cost: f64 = (0..5).map(|i| cost.output[i] * variances[i]).sum();
     let static_load = (plant.sprung_mass + plant.unsprung_mass) * G;

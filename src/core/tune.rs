@@ -10,8 +10,9 @@
 //! minimises over the terms each guess has on, and then, from the best point so far, tries switching
 //! each term off and each term that is off on (at 10⁻¹, 10¹ and 10³), keeping any change that lowers J,
 //! until none does or [`MAX_EVALUATIONS`] is spent. Everything is deterministic: the same scenario gives
-//! the same gains on every machine. [`Tuner::step`] does a bounded amount of work, so that a page can
-//! spread the search over frames and cancel it.
+//! the same gains on every machine. [`Tuner::step`] does a bounded amount of work, and
+//! [`Tuner::step_within`] works until told to stop, to the evaluation, so that a page can spread the
+//! search over frames and cancel it.
 
 use std::collections::VecDeque;
 
@@ -129,6 +130,11 @@ pub struct Tuner {
     /// The best at the start of this round of structure changes.
     round_best: f64,
     pub evaluations: usize,
+    /// Cost evaluations computed (those of an iteration cut short by [`Tuner::step_within`] are
+    /// replayed, not computed again): the page's measure of the work done.
+    pub computed: usize,
+    /// The costs an iteration cut short had computed, by point.
+    memo: Vec<(Vec<f64>, f64)>,
     finished: bool,
     /// The terms [`Tuner::prune_step`] has tried (0…6).
     pruned: usize,
@@ -174,6 +180,8 @@ impl Tuner {
             best: None,
             round_best: f64::INFINITY,
             evaluations: 0,
+            computed: 0,
+            memo: Vec::new(),
             finished: false,
             pruned: 0,
         };
@@ -248,48 +256,85 @@ impl Tuner {
     pub fn step(&mut self, evaluations: usize) -> bool {
         let stop_at = self.evaluations + evaluations;
         while !self.finished && self.evaluations < stop_at {
-            if self.evaluations >= MAX_EVALUATIONS {
-                self.finished = true;
-                break;
-            }
-            let Some(mut run) = self.current.take().or_else(|| self.queue.pop_front()) else {
-                self.next_round();
-                continue;
-            };
-            let (start, active) = (run.start, run.active.clone());
-            let mut evals = 0usize;
-            let mut f = |x: &[f64]| {
-                evals += 1;
-                let g = to_gains(&active, x);
-                let pid = with_gains(&self.scenario.pid, &g);
-                pid_cost(&self.scenario, &pid).unwrap_or(f64::INFINITY)
-            };
-            match run.nm.as_mut() {
-                None => {
-                    let g0 = start;
-                    let x0: Vec<f64> = active.iter().map(|&i| g0[i].log10()).collect();
-                    // A start that is not stable with the margin is skipped.
-                    if f(&x0).is_finite() {
-                        run.nm = Some(NelderMead::new(&x0, 0.5, 1e-10, &mut f));
-                    }
-                }
-                Some(nm) => nm.step(&mut f),
-            }
-            self.evaluations += evals;
-            let done = match &run.nm {
-                None => true,
-                Some(nm) => nm.is_done() || nm.evaluations >= MAX_PER_RUN,
-            };
-            if let Some(nm) = &run.nm {
-                let (x, j) = nm.best();
-                let g = to_gains(&active, x);
-                self.offer(g, j);
-            }
-            if !done {
-                self.current = Some(run);
-            }
+            self.iterate(&mut || true);
         }
         self.finished
+    }
+
+    /// Works while `more()` says so, asked before each cost evaluation but the first: the page's
+    /// frame, time-boxed to the evaluation. An iteration cut short is replayed by the next call from
+    /// the evaluations it had computed, so the search takes the path, and gives the result, of
+    /// [`Tuner::step`] to the bit, with the same [`Tuner::evaluations`]. Returns true when done.
+    pub fn step_within(&mut self, mut more: impl FnMut() -> bool) -> bool {
+        let mut first = true;
+        let mut ask = || std::mem::take(&mut first) || more();
+        while !self.finished && self.iterate(&mut ask) {}
+        self.finished
+    }
+
+    /// One Nelder–Mead iteration or new simplex (or the next round of structure changes). Before each
+    /// cost evaluation that the memo does not hold, `more()` is asked; when it says no, the iteration
+    /// is suspended: nothing changes but the memo, and the next call replays it. Returns false then.
+    fn iterate(&mut self, more: &mut dyn FnMut() -> bool) -> bool {
+        if self.evaluations >= MAX_EVALUATIONS {
+            self.finished = true;
+            return true;
+        }
+        let Some(mut run) = self.current.take().or_else(|| self.queue.pop_front()) else {
+            self.next_round();
+            return true;
+        };
+        let saved = run.clone();
+        let active = run.active.clone();
+        let (mut evals, mut suspended) = (0usize, false);
+        let (scenario, memo, computed) = (&self.scenario, &mut self.memo, &mut self.computed);
+        let mut f = |x: &[f64]| {
+            evals += 1;
+            if suspended {
+                return f64::NAN;
+            }
+            if let Some((_, j)) = memo.iter().find(|(m, _)| m.as_slice() == x) {
+                return *j;
+            }
+            if !more() {
+                suspended = true;
+                return f64::NAN;
+            }
+            *computed += 1;
+            let g = to_gains(&active, x);
+            let j = pid_cost(scenario, &with_gains(&scenario.pid, &g)).unwrap_or(f64::INFINITY);
+            memo.push((x.to_vec(), j));
+            j
+        };
+        match run.nm.as_mut() {
+            None => {
+                let x0: Vec<f64> = active.iter().map(|&i| run.start[i].log10()).collect();
+                // A start that is not stable with the margin is skipped.
+                if f(&x0).is_finite() {
+                    run.nm = Some(NelderMead::new(&x0, 0.5, 1e-10, &mut f));
+                }
+            }
+            Some(nm) => nm.step(&mut f),
+        }
+        if suspended {
+            self.current = Some(saved);
+            return false;
+        }
+        self.memo.clear();
+        self.evaluations += evals;
+        let done = match &run.nm {
+            None => true,
+            Some(nm) => nm.is_done() || nm.evaluations >= MAX_PER_RUN,
+        };
+        if let Some(nm) = &run.nm {
+            let (x, j) = nm.best();
+            let g = to_gains(&active, x);
+            self.offer(g, j);
+        }
+        if !done {
+            self.current = Some(run);
+        }
+        true
     }
 
     /// Switches off every term whose removal does not raise J by more than 1e-9 relative (a gain that
@@ -313,6 +358,7 @@ impl Tuner {
         let mut t = g;
         t[i] = 0.0;
         self.evaluations += 1;
+        self.computed += 1;
         if let Some(jt) = pid_cost(&self.scenario, &with_gains(&self.scenario.pid, &t)) {
             if jt <= j * (1.0 + 1e-9) {
                 g = t;

@@ -11,7 +11,7 @@
 //! pivoting. The equation has a unique solution exactly when no eigenvalue of A is the negative of an
 //! eigenvalue of B; a step whose system is singular to working precision is reported as an error.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 
 use crate::error::{Error, Result};
 use crate::numeric::all_finite;
@@ -110,42 +110,88 @@ impl RealSchur {
     }
 }
 
-/// Solves the at most 4×4 system `m·x = r` (row-major `m` of size k×k) by Gaussian elimination with
-/// partial pivoting. Returns `None` when it is singular to working precision.
-fn solve_small(m: &mut [f64; 16], r: &mut [f64; 4], k: usize) -> Option<()> {
-    let scale = m[..k * k].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+/// Solves the K×K system `m·x = r` (K ≤ 4, row-major `m`) by Gaussian elimination with partial
+/// pivoting, in place. Returns `None` when it is singular to working precision. K is fixed at compile
+/// time (the blocks of a real Schur form give K = 1, 2 or 4), so the loops unroll.
+fn solve_small<const K: usize>(m: &mut [f64; 16], r: &mut [f64; 4]) -> Option<()> {
+    let scale = m[..K * K].iter().fold(0.0f64, |a, v| a.max(v.abs()));
     if scale == 0.0 || !scale.is_finite() {
         return None;
     }
-    for col in 0..k {
-        let piv = (col..k)
-            .max_by(|&a, &b| m[a * k + col].abs().total_cmp(&m[b * k + col].abs()))
+    for col in 0..K {
+        let piv = (col..K)
+            .max_by(|&a, &b| m[a * K + col].abs().total_cmp(&m[b * K + col].abs()))
             .unwrap_or(col);
-        if m[piv * k + col].abs() <= 64.0 * f64::EPSILON * scale {
+        if m[piv * K + col].abs() <= 64.0 * f64::EPSILON * scale {
             return None;
         }
         if piv != col {
-            for j in 0..k {
-                m.swap(piv * k + j, col * k + j);
+            for j in 0..K {
+                m.swap(piv * K + j, col * K + j);
             }
             r.swap(piv, col);
         }
-        for row in (col + 1)..k {
-            let f = m[row * k + col] / m[col * k + col];
+        for row in (col + 1)..K {
+            let f = m[row * K + col] / m[col * K + col];
             if f != 0.0 {
-                for j in col..k {
-                    m[row * k + j] -= f * m[col * k + j];
+                for j in col..K {
+                    m[row * K + j] -= f * m[col * K + j];
                 }
                 r[row] -= f * r[col];
             }
         }
     }
-    for row in (0..k).rev() {
+    for row in (0..K).rev() {
         let mut acc = r[row];
-        for j in (row + 1)..k {
-            acc -= m[row * k + j] * r[j];
+        for j in (row + 1)..K {
+            acc -= m[row * K + j] * r[j];
         }
-        r[row] = acc / m[row * k + row];
+        r[row] = acc / m[row * K + row];
+    }
+    Some(())
+}
+
+/// The P×Q block Y_IJ of [`solve_triangular`] (rows `i0..i0+P`, columns `j0..j0+Q`), once the blocks
+/// below it in its columns are found and the columns to its right moved to the right-hand side. P and
+/// Q (1 or 2) are fixed at compile time; the arithmetic is the same for every size, in the same order.
+fn solve_block<const P: usize, const Q: usize, const K: usize>(
+    ta: &[f64],
+    tb: &[f64],
+    ds: &mut [f64],
+    (n, m): (usize, usize),
+    (i0, j0): (usize, usize),
+) -> Option<()> {
+    // R = D_IJ − Σ_{l ≥ i0+P} Ta_{I,l} Y_{l,J}.
+    let mut r = [0.0; 4];
+    for ii in 0..P {
+        for jj in 0..Q {
+            let col = &ds[(j0 + jj) * n..(j0 + jj + 1) * n];
+            let mut acc = col[i0 + ii];
+            for (l, &y) in col.iter().enumerate().skip(i0 + P) {
+                acc -= ta[(i0 + ii) + l * n] * y;
+            }
+            // vec index: column-major over the P×Q block.
+            r[jj * P + ii] = acc;
+        }
+    }
+    // (I_Q ⊗ Ta_II + Tb_JJ ⊗ I_P) vec(Y) = vec(R), since (Y Tb_JJᵀ)_{i,j} = Σ_l Y_{i,l} Tb_{j,l}.
+    let mut mm = [0.0; 16];
+    for jj in 0..Q {
+        for ii in 0..P {
+            let row = jj * P + ii;
+            for ll in 0..P {
+                mm[row * K + jj * P + ll] += ta[(i0 + ii) + (i0 + ll) * n];
+            }
+            for ll in 0..Q {
+                mm[row * K + ll * P + ii] += tb[(j0 + jj) + (j0 + ll) * m];
+            }
+        }
+    }
+    solve_small::<K>(&mut mm, &mut r)?;
+    for ii in 0..P {
+        for jj in 0..Q {
+            ds[(i0 + ii) + (j0 + jj) * n] = r[jj * P + ii];
+        }
     }
     Some(())
 }
@@ -177,45 +223,21 @@ fn solve_triangular(a: &RealSchur, b: &RealSchur, d: &mut DMatrix<f64>) -> Resul
             }
         }
         for &(i0, p) in a.blocks.iter().rev() {
-            // The rows below this block are found: R = D_IJ − Σ_{l ≥ i0+p} Ta_{I,l} Y_{l,J}.
-            let mut r = [0.0; 4];
-            for ii in 0..p {
-                for jj in 0..q {
-                    let col = &ds[(j0 + jj) * n..(j0 + jj + 1) * n];
-                    let mut acc = col[i0 + ii];
-                    for (l, &y) in col.iter().enumerate().skip(i0 + p) {
-                        acc -= ta[(i0 + ii) + l * n] * y;
-                    }
-                    // vec index: column-major over the p×q block.
-                    r[jj * p + ii] = acc;
-                }
-            }
-            // (I_q ⊗ Ta_II + Tb_JJ ⊗ I_p) vec(Y) = vec(R), since (Y Tb_JJᵀ)_{i,j} = Σ_l Y_{i,l} Tb_{j,l}.
-            let k = p * q;
-            let mut mm = [0.0; 16];
-            for jj in 0..q {
-                for ii in 0..p {
-                    let row = jj * p + ii;
-                    for ll in 0..p {
-                        mm[row * k + jj * p + ll] += ta[(i0 + ii) + (i0 + ll) * n];
-                    }
-                    for ll in 0..q {
-                        mm[row * k + ll * p + ii] += tb[(j0 + jj) + (j0 + ll) * m];
-                    }
-                }
-            }
-            solve_small(&mut mm, &mut r, k).ok_or_else(|| Error::Numerical {
+            let dims = (n, m);
+            let at = (i0, j0);
+            let solved = match (p, q) {
+                (1, 1) => solve_block::<1, 1, 1>(ta, tb, ds, dims, at),
+                (2, 1) => solve_block::<2, 1, 2>(ta, tb, ds, dims, at),
+                (1, 2) => solve_block::<1, 2, 2>(ta, tb, ds, dims, at),
+                _ => solve_block::<2, 2, 4>(ta, tb, ds, dims, at),
+            };
+            solved.ok_or_else(|| Error::Numerical {
                 what: "Sylvester equation".into(),
                 reason:
                     "an eigenvalue of one matrix is the negative of an eigenvalue of the other \
                          (for a covariance: the system is not asymptotically stable)"
                         .into(),
             })?;
-            for ii in 0..p {
-                for jj in 0..q {
-                    ds[(i0 + ii) + (j0 + jj) * n] = r[jj * p + ii];
-                }
-            }
         }
     }
     Ok(())
@@ -245,6 +267,41 @@ pub fn sylvester(a: &RealSchur, b: &RealSchur, c: &DMatrix<f64>) -> Result<DMatr
         });
     }
     Ok(x)
+}
+
+/// The bilinear forms `left[i]ᵀ X w` of the solution X of A X + X Bᵀ + c mᵀ = 0 (C of rank one),
+/// without forming X: with X = Ua Y Ubᵀ, Y solves Ta Y + Y Tbᵀ = −(Uaᵀc)(Ubᵀm)ᵀ, and each form is
+/// (Uaᵀ left[i])ᵀ Y (Ubᵀ w). `ua_c` and `ua_left` are those products in A's Schur basis, which a caller
+/// with a fixed A computes once.
+pub fn rank_one_forms<const L: usize>(
+    a: &RealSchur,
+    b: &RealSchur,
+    ua_c: &DVector<f64>,
+    m: &DVector<f64>,
+    ua_left: [&DVector<f64>; L],
+    w: &DVector<f64>,
+) -> Result<[f64; L]> {
+    let (n, k) = (a.order(), b.order());
+    let fits =
+        ua_c.len() == n && m.len() == k && w.len() == k && ua_left.iter().all(|l| l.len() == n);
+    if !fits {
+        return Err(Error::Numerical {
+            what: "Sylvester equation".into(),
+            reason: "the vectors do not fit the matrices".into(),
+        });
+    }
+    let (mt, wt) = (b.u.tr_mul(m), b.u.tr_mul(w));
+    let mut d = DMatrix::<f64>::from_fn(n, k, |i, j| -(ua_c[i] * mt[j]));
+    solve_triangular(a, b, &mut d)?;
+    let yw = &d * &wt;
+    let forms = ua_left.map(|l| l.dot(&yw));
+    if forms.iter().any(|f| !f.is_finite()) {
+        return Err(Error::Numerical {
+            what: "Sylvester equation".into(),
+            reason: "non-finite solution".into(),
+        });
+    }
+    Ok(forms)
 }
 
 /// Solves F X + X Fᵀ + W = 0 for symmetric W, given the real Schur form of F. The result is
@@ -318,6 +375,51 @@ mod tests {
             let r = residual_sylvester(&a, &b, &c);
             assert!(r < 1e-14, "{n}×{m}: relative residual {r:e}");
         }
+    }
+
+    #[test]
+    fn rank_one_forms_equal_the_forms_of_the_full_solution() {
+        // Against u·(X w) with X from `sylvester` on the explicit C = c mᵀ (a different order of
+        // operations), on stable pairs with real and complex blocks.
+        let mut seed = 0x9E3779B97F4A7C15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for (n, m) in [(1, 1), (8, 5), (8, 9), (4, 6)] {
+            let mut a = DMatrix::from_fn(n, n, |_, _| next() * 4.0);
+            let mut b = DMatrix::from_fn(m, m, |_, _| next() * 40.0);
+            for i in 0..n {
+                a[(i, i)] -= 3.0;
+            }
+            for i in 0..m {
+                b[(i, i)] -= 30.0;
+            }
+            let vec = |k: usize, f: &mut dyn FnMut() -> f64| DVector::from_fn(k, |_, _| f());
+            let (c, u1, u2) = (vec(n, &mut next), vec(n, &mut next), vec(n, &mut next));
+            let (mv, w) = (vec(m, &mut next), vec(m, &mut next));
+            let (sa, sb) = (RealSchur::new(&a).unwrap(), RealSchur::new(&b).unwrap());
+            let x = sylvester(&sa, &sb, &(&c * mv.transpose())).unwrap();
+            let xw = &x * &w;
+            let want = [u1.dot(&xw), u2.dot(&xw)];
+            let (uc, uu1, uu2) = (sa.u.tr_mul(&c), sa.u.tr_mul(&u1), sa.u.tr_mul(&u2));
+            let got = rank_one_forms(&sa, &sb, &uc, &mv, [&uu1, &uu2], &w).unwrap();
+            // Relative to the size of the terms the form sums, |u|·|X|·|w|.
+            for (k, (g, e)) in got.iter().zip(want).enumerate() {
+                let size = [&u1, &u2][k].norm() * x.norm() * w.norm();
+                assert!(
+                    (g - e).abs() <= 1e-13 * size,
+                    "{n}×{m}, form {k}: {g} vs {e}"
+                );
+            }
+        }
+        // Vectors that do not fit give an error, not a panic.
+        let s1 = RealSchur::new(&DMatrix::from_element(1, 1, -1.0)).unwrap();
+        let v2 = DVector::from_element(2, 1.0);
+        let v1 = DVector::from_element(1, 1.0);
+        assert!(rank_one_forms(&s1, &s1, &v2, &v1, [&v1], &v1).is_err());
     }
 
     #[test]

@@ -17,11 +17,6 @@ use crate::present::tuning::progress_text;
 
 /// Milliseconds of tuning per frame, at most (see [`tick`]).
 const TUNE_BUDGET_MS: f64 = 8.0;
-/// Cost evaluations per slice: the tuner does at least one Nelder–Mead iteration or new simplex.
-const SLICE: usize = 1;
-/// The most cost evaluations one slice can take: a new simplex over six gains (its start and seven
-/// vertices) or an iteration with its shrink (n + 2).
-const STEP_EVALUATIONS: f64 = 8.0;
 
 fn show(root: &Element, progress: Option<f64>) {
     if let Some(p) = query(root, &ElementId::TuneProgress.selector()) {
@@ -105,20 +100,20 @@ pub(super) fn tick(st: &Rc<RefCell<State>>) {
         return;
     };
     if !finished {
-        // A slice is one Nelder–Mead iteration or a new simplex: at most `STEP_EVALUATIONS` cost
-        // evaluations. Another one runs only if that many, at the mean cost of one so far, still fit in
-        // the budget (the first frame runs one slice, to measure).
+        // Cost evaluations until the next one, at the mean cost of one so far, would not fit in the
+        // budget (the first frame runs one, to measure). An iteration cut short is replayed in the
+        // next frame from the evaluations it had (`Tuner::step_within`).
         let (work_ms, work_evals) = s.tune_work;
         if let Some((_, tuner)) = s.tuner.as_mut() {
-            let first = tuner.evaluations;
-            let bound = if work_evals == 0 {
+            let first = tuner.computed;
+            let one = if work_evals == 0 {
                 f64::INFINITY
             } else {
-                STEP_EVALUATIONS * work_ms / work_evals as f64
+                work_ms / work_evals as f64
             };
-            while !tuner.step(SLICE) && dom::now_ms() - start + bound <= TUNE_BUDGET_MS {}
+            tuner.step_within(|| dom::now_ms() - start + one <= TUNE_BUDGET_MS);
             show(&root, Some(tuner.progress()));
-            let evals = tuner.evaluations - first;
+            let evals = tuner.computed - first;
             s.tune_work = (work_ms + dom::now_ms() - start, work_evals + evals);
         }
         record_tick(&root, dom::now_ms() - start, false);
