@@ -15,8 +15,10 @@ use crate::error::FieldError;
 use crate::present::element_ids::ElementId;
 use crate::present::tuning::progress_text;
 
-/// Milliseconds of tuning per frame, at most (see [`tick`]).
-const TUNE_BUDGET_MS: f64 = 8.0;
+/// Milliseconds of tuning per frame (see [`tick`]): an evaluation starts only if one more, at the mean
+/// cost so far, fits. 6 ms leaves room under the 16 ms frame budget for an evaluation that takes a few
+/// times its usual time (a JIT tier-up or a collection in the browser).
+const TUNE_BUDGET_MS: f64 = 6.0;
 
 fn show(root: &Element, progress: Option<f64>) {
     if let Some(p) = query(root, &ElementId::TuneProgress.selector()) {
