@@ -2,7 +2,9 @@
 //! instruction counts that do not depend on the machine's load:
 //! `cargo build --release --example design_cost &&
 //!  valgrind --tool=callgrind target/release/examples/design_cost 300` (instructions ÷ 300), or
-//! `target/release/examples/design_cost 20000` for a wall-clock figure (µs per design).
+//! `target/release/examples/design_cost 20000` for a wall-clock figure (µs per design). A second
+//! argument `output` designs with output weighting (the trade-off map's default) instead of the
+//! paper's state weights.
 
 use sprung::core::random_road::{CostWeights, RoadModel};
 use sprung::core::{closed_loop, lqr, random_road, Suspension};
@@ -13,7 +15,10 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(1000);
-    let s = Scenario::default();
+    let mut s = Scenario::default();
+    if std::env::args().nth(2).as_deref() == Some("output") {
+        s.lqr.weighting = sprung::core::scenario::Weighting::Output;
+    }
     let (road, cost, plant) = (
         RoadModel::of(&s.road),
         CostWeights::of(&s.lqr),

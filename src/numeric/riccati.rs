@@ -621,6 +621,19 @@ pub fn care(
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
 ) -> Result<CareSolution> {
+    care_of_stabilisable(a, b, q, r, true)
+}
+
+/// [`care`], with (A, B)'s stabilisability checked first when `check` says so: [`care_cross`] checks
+/// it on its own A (feedback, Ã = A − B R⁻¹Nᵀ, moves no uncontrollable mode), which stays the same
+/// across designs that change only the weights, so the check's memo answers it.
+fn care_of_stabilisable(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    check: bool,
+) -> Result<CareSolution> {
     for m in [a, b, q, r] {
         if !all_finite(m) {
             return Err(Error::Numerical {
@@ -633,7 +646,9 @@ pub fn care(
         field: "lqr.r".into(),
         value: r[(0, 0)],
     })?;
-    check_stabilisable_cached(a, b)?;
+    if check {
+        check_stabilisable_cached(a, b)?;
+    }
     let r_inv_bt = r_chol.solve(&b.transpose());
     let g = b * &r_inv_bt;
 
@@ -705,7 +720,11 @@ pub fn care_cross(
     let a_t = a - b * &r_inv_nt;
     let q_t = q - n * &r_inv_nt;
     let q_t = (&q_t + q_t.transpose()) * 0.5;
-    let mut sol = care(&a_t, b, &q_t, r)?;
+    // (A, B) rather than (Ã, B), after the checks `care` makes first (so the errors come in its order).
+    if [a, b, &a_t, &q_t, r].into_iter().all(all_finite) {
+        check_stabilisable_cached(a, b)?;
+    }
+    let mut sol = care_of_stabilisable(&a_t, b, &q_t, r, false)?;
     sol.k = r_chol.solve(&(b.transpose() * &sol.p + n.transpose()));
     // A − BK = Ã − BK̃ in exact arithmetic; the eigenvalues are those of the gain as returned.
     sol.closed_loop_eigenvalues = eigenvalues(&(a - b * &sol.k))?;

@@ -46,3 +46,77 @@ fn overlay_walks_objects_and_replaces_leaves() {
     overlay_differences(&mut t, &d, &d);
     assert_eq!(t, json!({"a": {"x": 9, "y": 9}, "q": [7, 7], "n": null}));
 }
+
+#[test]
+fn with_number_sets_a_weight_as_its_json_round_trip_does() {
+    // The direct path for the LQR's weights and limits gives what the config's JSON gives, for every
+    // such key, both weightings, and hostile values (errors compared by their text).
+    let mut output = Scenario::default();
+    output.lqr.weighting = Weighting::Output;
+    let keys = [
+        "lqr.q.0",
+        "lqr.q.1",
+        "lqr.q.2",
+        "lqr.q.3",
+        "lqr.r",
+        "lqr.limits.body_accel",
+        "lqr.limits.travel",
+        "lqr.limits.tyre_defl",
+        "lqr.limits.force",
+    ];
+    let values = [
+        1.0,
+        3.7e-3,
+        1e12,
+        1e-300,
+        1e300,
+        0.0,
+        -0.0,
+        -1.0,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::MIN_POSITIVE / 8.0,
+    ];
+    for base in [Scenario::default(), output] {
+        for key in keys {
+            assert!(
+                base.with_weight(key, 1.0).is_some(),
+                "{key} takes the direct path"
+            );
+            for v in values {
+                let direct = base.with_number(key, v);
+                let json = base.with_number_by_json(key, v);
+                match (&direct, &json) {
+                    (Ok(a), Ok(b)) => {
+                        assert_eq!(a, b, "{key} = {v}");
+                        assert_eq!(
+                            serde_json::to_string(a).unwrap(),
+                            serde_json::to_string(b).unwrap()
+                        );
+                    }
+                    (Err(a), Err(b)) => {
+                        assert_eq!(a.to_string(), b.to_string(), "{key} = {v}");
+                        // The key, or its vector (`lqr.q` for a weight that makes Q indefinite).
+                        let named = a.to_string().contains(key) || a.to_string().contains("lqr.q:");
+                        assert!(named, "{a}");
+                    }
+                    _ => panic!("{key} = {v}: {direct:?} against {json:?}"),
+                }
+            }
+        }
+    }
+    // Other keys, and near misses of these, go through the JSON.
+    let s = Scenario::default();
+    for key in [
+        "lqr.q.4",
+        "lqr.q.00",
+        "lqr.q",
+        "lqr.limits",
+        "vehicle.sprung_mass",
+    ] {
+        assert!(s.with_weight(key, 1.0).is_none(), "{key}");
+    }
+    assert!(s.with_number("lqr.q.4", 1.0).is_err());
+    assert!(s.with_number("lqr.q.00", 1.0).is_err());
+}

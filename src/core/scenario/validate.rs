@@ -80,6 +80,47 @@ impl Scenario {
     /// `lqr.limits.body_accel`, `vehicle.sprung_mass`) set to `value`, validated. The error names
     /// the key.
     pub fn with_number(&self, path: &str, value: f64) -> Result<Scenario> {
+        match self.with_weight(path, value) {
+            Some(result) => result,
+            None => self.with_number_by_json(path, value),
+        }
+    }
+
+    /// [`Scenario::with_number`] for the LQR's weights and limits, the keys the trade-off map and
+    /// the pole loci sweep: set in place and validated. The JSON round trip of
+    /// [`Scenario::with_number_by_json`] gives the same scenario (a float reads back to the bit) and
+    /// the same errors, at about a hundredth of the cost. `None` for any other key.
+    pub(super) fn with_weight(&self, path: &str, value: f64) -> Option<Result<Scenario>> {
+        let index = match path {
+            "lqr.q.0" => 0,
+            "lqr.q.1" => 1,
+            "lqr.q.2" => 2,
+            "lqr.q.3" => 3,
+            _ => usize::MAX,
+        };
+        let mut s = self.clone();
+        let l = &mut s.lqr;
+        let slot = match path {
+            "lqr.r" => &mut l.r,
+            "lqr.limits.body_accel" => &mut l.limits.body_accel,
+            "lqr.limits.travel" => &mut l.limits.travel,
+            "lqr.limits.tyre_defl" => &mut l.limits.tyre_defl,
+            "lqr.limits.force" => &mut l.limits.force,
+            _ => l.q.get_mut(index)?,
+        };
+        if !value.is_finite() {
+            return Some(Err(Error::NotFinite {
+                field: path.into(),
+                value,
+            }));
+        }
+        *slot = value;
+        Some(s.validate().map(|()| s))
+    }
+
+    /// [`Scenario::with_number`] for any key: through the config's JSON, so that every numeric key
+    /// (and only those) can be set.
+    pub(super) fn with_number_by_json(&self, path: &str, value: f64) -> Result<Scenario> {
         let mut v = serde_json::to_value(self).map_err(|e| Error::Parse {
             field: path.into(),
             message: e.to_string(),
@@ -163,21 +204,36 @@ impl Scenario {
                 ),
             });
         }
-        for (i, &q) in self.lqr.q.iter().enumerate() {
-            finite(&format!("lqr.q.{i}"), q)?;
+        // The keys as constants: validation runs once per design of a sweep, and formatting them
+        // cost more than the checks.
+        const Q_KEYS: [&str; 4] = ["lqr.q.0", "lqr.q.1", "lqr.q.2", "lqr.q.3"];
+        for (i, (&q, key)) in self.lqr.q.iter().zip(Q_KEYS).enumerate() {
+            finite(key, q)?;
             if q < 0.0 {
                 return Err(Error::QNotPsd { index: i, value: q });
             }
         }
         positive("lqr.r", self.lqr.r)?;
         for (key, value) in self.lqr.limits.entries() {
-            positive(&format!("lqr.limits.{key}"), value)?;
+            // (The key is formatted only for the error.)
+            if !(value.is_finite() && value > 0.0) {
+                positive(&format!("lqr.limits.{key}"), value)?;
+            }
         }
-        for (name, l) in [("body", &self.pid.body), ("travel", &self.pid.travel)] {
-            finite(&format!("pid.{name}.kp"), l.kp)?;
-            finite(&format!("pid.{name}.ki"), l.ki)?;
-            finite(&format!("pid.{name}.kd"), l.kd)?;
-            non_negative(&format!("pid.{name}.n"), l.n)?;
+        const PID_KEYS: [[&str; 4]; 2] = [
+            ["pid.body.kp", "pid.body.ki", "pid.body.kd", "pid.body.n"],
+            [
+                "pid.travel.kp",
+                "pid.travel.ki",
+                "pid.travel.kd",
+                "pid.travel.n",
+            ],
+        ];
+        for (l, [kp, ki, kd, n]) in [&self.pid.body, &self.pid.travel].into_iter().zip(PID_KEYS) {
+            finite(kp, l.kp)?;
+            finite(ki, l.ki)?;
+            finite(kd, l.kd)?;
+            non_negative(n, l.n)?;
         }
         let r = &self.road;
         finite("road.height", r.height)?;
