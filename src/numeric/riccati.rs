@@ -726,8 +726,8 @@ pub fn care_cross(
     }
     let mut sol = care_of_stabilisable(&a_t, b, &q_t, r, false)?;
     sol.k = r_chol.solve(&(b.transpose() * &sol.p + n.transpose()));
-    // A − BK = Ã − BK̃ in exact arithmetic; the eigenvalues are those of the gain as returned.
-    sol.closed_loop_eigenvalues = eigenvalues(&(a - b * &sol.k))?;
+    // A − BK = Ã − B R⁻¹BᵀP for this K, so the closed-loop eigenvalues are those that `care`'s
+    // acceptance test found (and checked) for P; they are kept rather than computed again.
     // The residual of the original equation, relative to the size of its terms.
     let pb_n = &sol.p * b + n;
     let atp = a.transpose() * &sol.p;

@@ -5,7 +5,9 @@
 // Each run reloads the paper's case, clicks Tune PID and waits until the tuned gains' update is drawn.
 // It prints the time to the tuned gains, the longest frame of the page's own work (`data-tick-max-ms`
 // of #tune-progress: the tuner's frames, then those that load and update the tuned gains) and the
-// frames after the tuner's last slice (`data-follow-up-ms`). The budgets (BENCHMARKS.md): 3 s and 16 ms.
+// frames after the tuner's last slice (`data-follow-up-ms`), and the longest interval between two animation
+// frames (which also holds the browser's own style, layout and paint). The budgets (BENCHMARKS.md): 3 s
+// and 16 ms.
 import { chromium } from 'playwright-core';
 import http from 'node:http';
 import fs from 'node:fs';
@@ -40,9 +42,12 @@ for (let i = 0; i < runs; i++) {
     const before = kp();
     const t0 = performance.now();
     document.querySelector('#tune-pid').click();
-    let frames = 0, started = false;
+    let frames = 0, started = false, last = t0;
+    const gaps = [];
+    const gap = () => { const now = performance.now(); gaps.push([now - last, frames, p.dataset.progress ?? '']); last = now; };
     while (frames < 4000) {
       await new Promise((r) => requestAnimationFrame(r));
+      gap();
       frames++;
       const progress = p.dataset.progress ?? '';
       if (progress !== '') started = true;
@@ -50,12 +55,15 @@ for (let i = 0; i < runs; i++) {
     }
     const wall = performance.now() - t0;
     const updates = Number(st.dataset.updates);
-    for (let k = 0; k < 60 && Number(st.dataset.updates) === updates; k++) await new Promise((r) => requestAnimationFrame(r));
-    for (let k = 0; k < 10; k++) await new Promise((r) => requestAnimationFrame(r));
-    return { wall_ms: Math.round(wall), frames, tick_max_ms: Number(p.dataset.tickMaxMs), follow_up_ms: (p.dataset.followUpMs ?? '').trim(), kp: kp() };
+    for (let k = 0; k < 60 && Number(st.dataset.updates) === updates; k++) { await new Promise((r) => requestAnimationFrame(r)); gap(); frames++; }
+    for (let k = 0; k < 10; k++) { await new Promise((r) => requestAnimationFrame(r)); gap(); frames++; }
+    // The longest interval between two animation frames (the page's work, the browser's style, layout
+    // and paint, and whatever else the machine runs), and the frame it ended.
+    const worst = gaps.reduce((a, b) => (b[0] > a[0] ? b : a), [0, 0, '']);
+    return { wall_ms: Math.round(wall), frames, tick_max_ms: Number(p.dataset.tickMaxMs), follow_up_ms: (p.dataset.followUpMs ?? '').trim(), kp: kp(), worst_interval_ms: worst[0].toFixed(1), worst_interval_at: `frame ${worst[1]}${worst[2] === '' ? '' : ', tuning'}`, intervals_over_20: gaps.filter((g) => g[0] > 20).length, over: gaps.filter((g) => g[0] > 20).map((g) => `${g[0].toFixed(0)}@${g[1]}${g[2] === "" ? "" : "t"}`).join(" ") };
   }));
   const r = results[results.length - 1];
-  console.log(`run ${i + 1}: ${r.wall_ms} ms to the tuned gains over ${r.frames} frames; longest frame of work ${r.tick_max_ms} ms; after the last slice: [${r.follow_up_ms}] ms; Kp ${r.kp}`);
+  console.log(`run ${i + 1}: ${r.wall_ms} ms to the tuned gains over ${r.frames} frames; longest frame of work ${r.tick_max_ms} ms; longest frame interval ${r.worst_interval_ms} ms (${r.worst_interval_at}; ${r.intervals_over_20} over 20 ms: ${r.over}); after the last slice: [${r.follow_up_ms}] ms; Kp ${r.kp}`);
 }
 console.log(`longest frame of work over ${runs} runs: ${Math.max(...results.map((r) => r.tick_max_ms))} ms; slowest run ${Math.max(...results.map((r) => r.wall_ms))} ms`);
 if (errors.length) console.log('console errors:', errors);
