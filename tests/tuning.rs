@@ -458,6 +458,7 @@ fn the_pages_schedule_of_slices_and_prune_steps_gives_the_clis_result_bit_for_bi
     assert!(prune_calls <= 6, "{prune_calls} prune steps for 6 terms");
     let (pid, j) = t.tuned().unwrap();
     assert_eq!(j.to_bits(), whole.j_pid_tuned.to_bits());
-    assert_eq!(tune::gains_of(&pid), tune::gains_of(&whole.pid));
+    let bits = |g: [f64; 6]| g.map(f64::to_bits);
+    assert_eq!(bits(tune::gains_of(&pid)), bits(tune::gains_of(&whole.pid)));
     assert_eq!(t.evaluations, whole.evaluations);
 }

@@ -130,8 +130,8 @@ pub struct Tuner {
     /// The best at the start of this round of structure changes.
     round_best: f64,
     pub evaluations: usize,
-    /// Cost evaluations computed (those of an iteration cut short by [`Tuner::step_within`] are
-    /// replayed, not computed again): the page's measure of the work done.
+    /// Cost evaluations computed: the page's measure of the work done. A point an iteration evaluates
+    /// twice, or one replayed after [`Tuner::step_within`] cut its iteration short, is computed once.
     pub computed: usize,
     /// The costs an iteration cut short had computed, by point.
     memo: Vec<(Vec<f64>, f64)>,
@@ -274,7 +274,8 @@ impl Tuner {
 
     /// One Nelder–Mead iteration or new simplex (or the next round of structure changes). Before each
     /// cost evaluation that the memo does not hold, `more()` is asked; when it says no, the iteration
-    /// is suspended: nothing changes but the memo, and the next call replays it. Returns false then.
+    /// is suspended: nothing changes but the memo (and [`Tuner::computed`]), and the next call
+    /// replays it. Returns false then.
     fn iterate(&mut self, more: &mut dyn FnMut() -> bool) -> bool {
         if self.evaluations >= MAX_EVALUATIONS {
             self.finished = true;
@@ -293,7 +294,11 @@ impl Tuner {
             if suspended {
                 return f64::NAN;
             }
-            if let Some((_, j)) = memo.iter().find(|(m, _)| m.as_slice() == x) {
+            // By bits, as the memos of `numeric::memo`: a point matches only itself.
+            let same = |m: &Vec<f64>| {
+                m.len() == x.len() && m.iter().zip(x).all(|(a, b)| a.to_bits() == b.to_bits())
+            };
+            if let Some((_, j)) = memo.iter().find(|(m, _)| same(m)) {
                 return *j;
             }
             if !more() {

@@ -726,8 +726,9 @@ pub fn care_cross(
     }
     let mut sol = care_of_stabilisable(&a_t, b, &q_t, r, false)?;
     sol.k = r_chol.solve(&(b.transpose() * &sol.p + n.transpose()));
-    // A − BK = Ã − B R⁻¹BᵀP for this K, so the closed-loop eigenvalues are those that `care`'s
-    // acceptance test found (and checked) for P; they are kept rather than computed again.
+    // A − BK = Ã − B R⁻¹BᵀP for this K in exact arithmetic, so the closed-loop eigenvalues are taken
+    // from `care`'s acceptance test, which found (and checked) those of Ã − B R⁻¹BᵀP; they differ
+    // from a second computation on A − BK only by rounding.
     // The residual of the original equation, relative to the size of its terms.
     let pb_n = &sol.p * b + n;
     let atp = a.transpose() * &sol.p;

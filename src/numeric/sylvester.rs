@@ -229,6 +229,7 @@ fn solve_triangular(a: &RealSchur, b: &RealSchur, d: &mut DMatrix<f64>) -> Resul
                 (1, 1) => solve_block::<1, 1, 1>(ta, tb, ds, dims, at),
                 (2, 1) => solve_block::<2, 1, 2>(ta, tb, ds, dims, at),
                 (1, 2) => solve_block::<1, 2, 2>(ta, tb, ds, dims, at),
+                // (2, 2): `RealSchur::new` makes blocks of size 1 or 2 only.
                 _ => solve_block::<2, 2, 4>(ta, tb, ds, dims, at),
             };
             solved.ok_or_else(|| Error::Numerical {
