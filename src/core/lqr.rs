@@ -144,7 +144,7 @@ pub fn output_weights(
     for (key, value) in l.entries() {
         if !(value.is_finite() && value > 0.0) {
             return Err(Error::NotPositive {
-                field: format!("lqr.limits.{key}"),
+                field: key.into(),
                 value,
             });
         }
@@ -152,7 +152,7 @@ pub fn output_weights(
         let w = 1.0 / (value * value);
         if !(w.is_finite() && w > 0.0) {
             return Err(Error::OutOfRange {
-                field: format!("lqr.limits.{key}"),
+                field: key.into(),
                 value,
                 range: "between 1e-150 and 1e150 (its weight 1/limit² must be a finite, non-zero number)"
                     .into(),

@@ -352,26 +352,39 @@ mod tests {
         assert!(x[(0, 1)].abs() <= 1e-15 * vv);
     }
 
-    #[test]
-    fn random_stable_systems_have_small_residuals() {
-        // Deterministic pseudo-random matrices with complex pairs and a wide spread of scales.
-        let mut seed = 0x2545F4914F6CDD1Du64;
-        let mut next = || {
+    /// A deterministic xorshift generator of numbers in [−½, ½).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        }
+    }
+
+    /// A pseudo-random stable n×n A and m×m B with complex pairs and a wide spread of scales,
+    /// shifted so that no λ + μ = 0.
+    fn stable_pair(
+        next: &mut impl FnMut() -> f64,
+        n: usize,
+        m: usize,
+    ) -> (DMatrix<f64>, DMatrix<f64>) {
+        let mut a = DMatrix::from_fn(n, n, |_, _| next() * 4.0);
+        let mut b = DMatrix::from_fn(m, m, |_, _| next() * 40.0);
+        for i in 0..n {
+            a[(i, i)] -= 3.0;
+        }
+        for i in 0..m {
+            b[(i, i)] -= 30.0;
+        }
+        (a, b)
+    }
+
+    #[test]
+    fn random_stable_systems_have_small_residuals() {
+        let mut next = uniform(0x2545F4914F6CDD1D);
         for (n, m) in [(3, 3), (7, 8), (16, 16), (8, 5)] {
-            let mut a = DMatrix::from_fn(n, n, |_, _| next() * 4.0);
-            let mut b = DMatrix::from_fn(m, m, |_, _| next() * 40.0);
-            // Shift to make both stable, so no λ + μ = 0.
-            for i in 0..n {
-                a[(i, i)] -= 3.0;
-            }
-            for i in 0..m {
-                b[(i, i)] -= 30.0;
-            }
+            let (a, b) = stable_pair(&mut next, n, m);
             let c = DMatrix::from_fn(n, m, |_, _| next());
             let r = residual_sylvester(&a, &b, &c);
             assert!(r < 1e-14, "{n}×{m}: relative residual {r:e}");
@@ -382,22 +395,9 @@ mod tests {
     fn rank_one_forms_equal_the_forms_of_the_full_solution() {
         // Against u·(X w) with X from `sylvester` on the explicit C = c mᵀ (a different order of
         // operations), on stable pairs with real and complex blocks.
-        let mut seed = 0x9E3779B97F4A7C15u64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = uniform(0x9E3779B97F4A7C15);
         for (n, m) in [(1, 1), (8, 5), (8, 9), (4, 6)] {
-            let mut a = DMatrix::from_fn(n, n, |_, _| next() * 4.0);
-            let mut b = DMatrix::from_fn(m, m, |_, _| next() * 40.0);
-            for i in 0..n {
-                a[(i, i)] -= 3.0;
-            }
-            for i in 0..m {
-                b[(i, i)] -= 30.0;
-            }
+            let (a, b) = stable_pair(&mut next, n, m);
             let vec = |k: usize, f: &mut dyn FnMut() -> f64| DVector::from_fn(k, |_, _| f());
             let (c, u1, u2) = (vec(n, &mut next), vec(n, &mut next), vec(n, &mut next));
             let (mv, w) = (vec(m, &mut next), vec(m, &mut next));

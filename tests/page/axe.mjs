@@ -49,25 +49,13 @@ export function severe(audit) {
 
 if (import.meta.url === `file://${process.argv[1]}`) {
   const { chromium } = await import('playwright-core');
-  const http = await import('node:http');
+  const { serve } = await import('./serve.mjs');
   const args = process.argv.slice(2);
   const dist = path.resolve(args[args.indexOf('--dist') + 1]);
-  const server = http.createServer((req, res) => {
-    const p = new URL(req.url, 'http://x').pathname;
-    if (!p.startsWith('/sprung/')) { res.writeHead(404); res.end(); return; }
-    let file = path.join(dist, decodeURIComponent(p.slice('/sprung'.length)));
-    if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
-    fs.readFile(file, (err, data) => {
-      if (err) { res.writeHead(404); res.end(); return; }
-      const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.json': 'application/json' };
-      res.writeHead(200, { 'Content-Type': types[path.extname(file)] || 'application/octet-stream' });
-      res.end(data);
-    });
-  });
-  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  const { server, base } = await serve(dist);
   const browser = await chromium.launch({ executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'] });
   const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
-  await page.goto(`http://127.0.0.1:${server.address().port}/sprung/`, { waitUntil: 'load' });
+  await page.goto(base, { waitUntil: 'load' });
   await page.waitForFunction(() => Number(document.querySelector('#status')?.dataset.updates || 0) >= 1, null, { timeout: 30000 });
   const audit = await auditViews(page);
   console.log(JSON.stringify(audit, null, 1));

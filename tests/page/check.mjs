@@ -25,12 +25,13 @@
 //   Also the trade-off map's time to complete after a change (budget 1 s) and its longest frame, and the
 //   pole locus's compute time per frame while a slider has focus (budget 16 ms).
 import { chromium } from 'playwright-core';
-import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
 import os from 'node:os';
 import { execFileSync } from 'node:child_process';
 import { classroomChecks } from './classroom.mjs';
+import { serve } from './serve.mjs';
+import { tuneOnce } from './tune-run.mjs';
 
 const args = process.argv.slice(2);
 const opt = (name, dflt) => {
@@ -44,23 +45,7 @@ const jsonOut = opt('--json', null);
 const measure = flag('--measure');
 const cli = path.resolve(opt('--cli', 'target/release/sprung'));
 
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.png': 'image/png', '.svg': 'image/svg+xml', '.json': 'application/json' };
-// The page is served from a sub-path, as on a static host (GitHub Pages, a department server).
-const SUB = '/sprung';
-const server = http.createServer((req, res) => {
-  const url = new URL(req.url, 'http://x');
-  if (!url.pathname.startsWith(SUB + '/')) { res.writeHead(404); res.end('not found'); return; }
-  let file = path.join(dist, decodeURIComponent(url.pathname.slice(SUB.length)));
-  if (!file.startsWith(dist)) { res.writeHead(403); res.end(); return; }
-  if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
-  fs.readFile(file, (err, data) => {
-    if (err) { res.writeHead(404); res.end('not found'); return; }
-    res.writeHead(200, { 'Content-Type': types[path.extname(file)] || 'application/octet-stream', 'Cache-Control': 'no-store' });
-    res.end(data);
-  });
-});
-await new Promise((r) => server.listen(0, '127.0.0.1', r));
-const base = `http://127.0.0.1:${server.address().port}${SUB}/`;
+const { server, base } = await serve(dist);
 
 const browser = await chromium.launch({
   executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
@@ -450,36 +435,9 @@ if (measure) {
       await page.goto(base + '#v=1', { waitUntil: 'load' });
       await page.reload({ waitUntil: 'load' });
       await page.waitForFunction(() => document.querySelector('#status')?.dataset.warm === '1', null, { timeout: 20000 });
-      runs.push(await page.evaluate(async () => {
-        const p = document.querySelector('#tune-progress');
-        const st = document.querySelector('#status');
-        const kp = () => document.querySelector('input[name="pid.body.kp"][data-role=number]')?.value;
-        const before = kp();
-        const t0 = performance.now();
-        document.querySelector('#tune-pid').click();
-        let last = t0, worst = 0, frames = 0, started = false;
-        while (frames < 2000) {
-          await new Promise((r) => requestAnimationFrame(r));
-          const now = performance.now();
-          worst = Math.max(worst, now - last);
-          last = now;
-          frames++;
-          const progress = p.dataset.progress ?? '';
-          if (progress !== '') started = true;
-          if (started && progress === '' && kp() !== before) break;
-        }
-        // The frame that loads the tuned gains is followed by their update and draw.
-        const updates = Number(st.dataset.updates);
-        for (let k = 0; k < 60 && Number(st.dataset.updates) === updates; k++) {
-          await new Promise((r) => requestAnimationFrame(r));
-          const now = performance.now();
-          worst = Math.max(worst, now - last);
-          last = now;
-        }
-        return { wall_ms: performance.now() - t0, frames, worst_frame_ms: worst, worst_tick_ms: Number(p.dataset.tickMaxMs), follow_up_ms: (p.dataset.followUpMs ?? '').trim(), update_compute_ms: Number(st.dataset.computeMs), update_draw_ms: Number(st.dataset.drawMs), kp_before: before, kp_after: kp(), finished: started && kp() !== before };
-      }));
+      runs.push(await tuneOnce(page));
     }
-    report.tune_pid = { runs, median_wall_ms: quantile(runs.map((r) => r.wall_ms), 0.5), worst_wall_ms: Math.max(...runs.map((r) => r.wall_ms)), worst_frame_ms: Math.max(...runs.map((r) => r.worst_frame_ms)), worst_tick_ms: Math.max(...runs.map((r) => r.worst_tick_ms)), worst_after_ms: Math.max(...runs.map((r) => r.update_compute_ms + r.update_draw_ms)) };
+    report.tune_pid = { runs, median_wall_ms: quantile(runs.map((r) => r.wall_ms), 0.5), worst_wall_ms: Math.max(...runs.map((r) => r.wall_ms)), worst_frame_ms: Math.max(...runs.map((r) => r.worst_frame_ms)), worst_tick_ms: Math.max(...runs.map((r) => r.tick_max_ms)), worst_after_ms: Math.max(...runs.map((r) => r.update_compute_ms + r.update_draw_ms)) };
     console.log(`Tune PID (paper's case): median ${report.tune_pid.median_wall_ms.toFixed(0)} ms to the tuned gains (worst ${report.tune_pid.worst_wall_ms.toFixed(0)} ms) over ${runs[0].frames} frames; the longest frame of work (the tuner's, then the tuned gains' update, staged a stage, a chart or the figures per frame) ${report.tune_pid.worst_tick_ms.toFixed(1)} ms (the page's longest frame interval ${report.tune_pid.worst_frame_ms.toFixed(1)} ms), the tuned gains' update ${report.tune_pid.worst_after_ms.toFixed(1)} ms; Kp ${runs[0].kp_before} -> ${runs[0].kp_after}; the frames from the last tuning slice to the update's end: ${runs.map((r) => '[' + r.follow_up_ms + ']').join(' ')} ms`);
     if (!runs.every((r) => r.finished)) fail(`Tune PID: did not finish (${JSON.stringify(runs)})`);
     if (report.tune_pid.worst_wall_ms > 3000) fail(`Tune PID: ${report.tune_pid.worst_wall_ms} ms > 3 s budget`);

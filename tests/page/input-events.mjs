@@ -10,23 +10,14 @@
 // Both read compute and draw from #status after each update. INPUT_MOVES overrides the 40 clicks;
 // SKIP_SCRIPTED=1 runs only the clicks. `data-detail` of #status, if a build writes it, is summarised too.
 import { chromium } from 'playwright-core';
-import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
+import { serve } from './serve.mjs';
 const args = process.argv.slice(2);
 const dist = path.resolve(args[0] || 'target/dist-release');
 const out = args[1];
 const moves = Number(args[2] || 100);
-const SUB = '/sprung';
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.json': 'application/json', '.svg': 'image/svg+xml', '.png': 'image/png' };
-const server = http.createServer((req, res) => {
-  const url = new URL(req.url, 'http://x');
-  let file = path.join(dist, decodeURIComponent(url.pathname.slice(SUB.length)));
-  if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
-  fs.readFile(file, (err, data) => { if (err) { res.writeHead(404); res.end(); return; } res.writeHead(200, { 'Content-Type': types[path.extname(file)] || 'application/octet-stream', 'Cache-Control': 'no-store' }); res.end(data); });
-});
-await new Promise((r) => server.listen(0, '127.0.0.1', r));
-const base = `http://127.0.0.1:${server.address().port}${SUB}/`;
+const { server, base } = await serve(dist);
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--no-first-run'] });
 const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
 const page = await context.newPage();

@@ -127,13 +127,13 @@ impl Default for Limits {
 }
 
 impl Limits {
-    /// The keys and values, in order.
+    /// The config keys (`lqr.limits.…`) and values, in order.
     pub fn entries(&self) -> [(&'static str, f64); 4] {
         [
-            ("body_accel", self.body_accel),
-            ("travel", self.travel),
-            ("tyre_defl", self.tyre_defl),
-            ("force", self.force),
+            ("lqr.limits.body_accel", self.body_accel),
+            ("lqr.limits.travel", self.travel),
+            ("lqr.limits.tyre_defl", self.tyre_defl),
+            ("lqr.limits.force", self.force),
         ]
     }
 }

@@ -91,22 +91,19 @@ impl Scenario {
     /// [`Scenario::with_number_by_json`] gives the same scenario (a float reads back to the bit) and
     /// the same errors, at about a hundredth of the cost. `None` for any other key.
     pub(super) fn with_weight(&self, path: &str, value: f64) -> Option<Result<Scenario>> {
-        let index = match path {
-            "lqr.q.0" => 0,
-            "lqr.q.1" => 1,
-            "lqr.q.2" => 2,
-            "lqr.q.3" => 3,
-            _ => usize::MAX,
-        };
         let mut s = self.clone();
         let l = &mut s.lqr;
         let slot = match path {
+            "lqr.q.0" => l.q.get_mut(0)?,
+            "lqr.q.1" => l.q.get_mut(1)?,
+            "lqr.q.2" => l.q.get_mut(2)?,
+            "lqr.q.3" => l.q.get_mut(3)?,
             "lqr.r" => &mut l.r,
             "lqr.limits.body_accel" => &mut l.limits.body_accel,
             "lqr.limits.travel" => &mut l.limits.travel,
             "lqr.limits.tyre_defl" => &mut l.limits.tyre_defl,
             "lqr.limits.force" => &mut l.limits.force,
-            _ => l.q.get_mut(index)?,
+            _ => return None,
         };
         if !value.is_finite() {
             return Some(Err(Error::NotFinite {
@@ -215,10 +212,7 @@ impl Scenario {
         }
         positive("lqr.r", self.lqr.r)?;
         for (key, value) in self.lqr.limits.entries() {
-            // (The key is formatted only for the error.)
-            if !(value.is_finite() && value > 0.0) {
-                positive(&format!("lqr.limits.{key}"), value)?;
-            }
+            positive(key, value)?;
         }
         const PID_KEYS: [[&str; 4]; 2] = [
             ["pid.body.kp", "pid.body.ki", "pid.body.kd", "pid.body.n"],

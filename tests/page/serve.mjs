@@ -1,0 +1,28 @@
+// The built page served over HTTP from a sub-path, as on a static host (GitHub Pages, a department
+// server): one server for every page script (check.mjs, axe.mjs, input-events.mjs, tune-frames.mjs).
+//
+//   const { server, base } = await serve(dist);   // base: http://127.0.0.1:PORT/sprung/
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+
+export const SUB = '/sprung';
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.png': 'image/png', '.svg': 'image/svg+xml', '.json': 'application/json' };
+
+export async function serve(dist) {
+  const root = path.resolve(dist);
+  const server = http.createServer((req, res) => {
+    const url = new URL(req.url, 'http://x');
+    if (!url.pathname.startsWith(SUB + '/')) { res.writeHead(404); res.end('not found'); return; }
+    let file = path.join(root, decodeURIComponent(url.pathname.slice(SUB.length)));
+    if (!file.startsWith(root)) { res.writeHead(403); res.end(); return; }
+    if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
+    fs.readFile(file, (err, data) => {
+      if (err) { res.writeHead(404); res.end('not found'); return; }
+      res.writeHead(200, { 'Content-Type': types[path.extname(file)] || 'application/octet-stream', 'Cache-Control': 'no-store' });
+      res.end(data);
+    });
+  });
+  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  return { server, base: `http://127.0.0.1:${server.address().port}${SUB}/` };
+}
