@@ -5,7 +5,6 @@ pub mod dare;
 pub mod discretise;
 pub mod eigen;
 pub mod expm;
-pub mod lyapunov;
 pub mod memo;
 pub mod nelder_mead;
 pub mod riccati;
