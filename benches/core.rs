@@ -202,7 +202,8 @@ fn bench_random_road(c: &mut Criterion) {
                 random_road::figures(&cl, &plant, &road, &cost, "lqr").expect("figures")
             })
         });
-        // The breakdown: the figures alone.
+        // The breakdown: the figures alone (the loop's balanced Schur form is remembered from the
+        // iteration before, as it is from the design's acceptance test in a map).
         let d = lqr::design(&s.vehicle, &s.lqr).expect("design");
         let cl = closed_loop::build(&s, Suspension::Lqr, &d.k);
         g.bench_function(format!("figures_only/{}", w.key()), |b| {

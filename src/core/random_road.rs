@@ -15,7 +15,8 @@
 //!
 //! followed by the ISO 2631-1 Wk filter of [`crate::core::comfort`] on the body acceleration a = Ca p
 //! (state xw, xw' = Aw xw + bw a, aw = cw xw + dw a). The covariance is found block by block, since the
-//! cascade is block-triangular (Bartels–Stewart, [`crate::numeric::sylvester`]):
+//! cascade is block-triangular (Bartels–Stewart, [`crate::numeric::sylvester`]), on the loop's balanced
+//! real Schur form (which Fp, block-triangular too, borders) and only as the forms the figures need:
 //!
 //! ```text
 //! Fp Xpp + Xpp Fpᵀ + W gp gpᵀ = 0
@@ -44,8 +45,8 @@ use crate::core::scenario::{LqrConfig, Road, Scenario, Vehicle, Weighting};
 use crate::core::Output;
 use crate::core::Suspension;
 use crate::error::{Error, Result};
-use crate::numeric::eigen::eigenvalues;
-use crate::numeric::sylvester::{lyapunov_schur, rank_one_forms, RealSchur};
+use crate::numeric::eigen::{balanced_schur, eigenvalues};
+use crate::numeric::sylvester::{lyapunov_in_basis, lyapunov_schur, rank_one_forms, RealSchur};
 
 /// The road filter's corner, cycles/m.
 pub const N_C: f64 = 0.011;
@@ -216,63 +217,86 @@ pub fn figures_with_noise(
     }
     let n = cl.order();
     let np = n + 1;
-    // Fp and gp.
-    let mut fp = DMatrix::<f64>::zeros(np, np);
-    fp.view_mut((0, 0), (n, n)).copy_from(&cl.a);
-    for i in 0..n {
-        fp[(i, n)] = cl.b_disp[i] - road.omega_c * cl.b_rate[i];
-    }
-    fp[(n, n)] = -road.omega_c;
-    let mut gp = DVector::<f64>::zeros(np);
-    gp.rows_mut(0, n).copy_from(&cl.b_rate);
-    gp[n] = 1.0;
-    let mut wp = &gp * gp.transpose() * road.intensity;
-    if let Some((gv, v)) = noise {
-        let extra = gv * v * gv.transpose();
-        let mut block = wp.view_mut((0, 0), (n, n));
-        block += &extra;
-    }
-    // The poles of the loop are those of Fp but −ωc; its Schur form, needed anyway, shows them. Only a
-    // loop whose rightmost pole is near the axis by that reading is tested by `check_stable` (whose
-    // verdict and message decide), so a stable loop costs no second eigenvalue computation.
-    let fp_schur = match RealSchur::new(&fp) {
-        Ok(schur) => schur,
+    // The loop's balanced real Schur form D⁻¹AD = U T Uᵀ (D a diagonal of powers of 2). For an LQR
+    // loop designed on this plant the design's acceptance test has just found it, and
+    // `balanced_schur` remembers it.
+    let balanced = match balanced_schur(&cl.a) {
+        Ok(b) => b,
         Err(e) => {
             check_stable(cl, what)?;
             return Err(e);
         }
     };
+    // In the coordinates p = S p_b, S = diag(D, 1), Fp_b = S⁻¹ Fp S = [[D⁻¹AD, D⁻¹f], [0, −ωc]]
+    // (f = b_disp − ωc·b_rate) is block upper triangular, so its real Schur form is the loop's,
+    // bordered ([`RealSchur::bordered`]): no Schur form of Fp is computed. Then Xpp = S X_b S, and a
+    // form rᵀ Xpp s is (S r)ᵀ X_b (S s). S scales by powers of 2 only, without rounding.
+    let sd = DVector::from_fn(np, |i, _| if i < n { balanced.d[i] } else { 1.0 });
+    let f = DVector::from_fn(n, |i, _| {
+        (cl.b_disp[i] - road.omega_c * cl.b_rate[i]) / sd[i]
+    });
+    let fp_schur =
+        RealSchur::from_parts(balanced.u.clone(), balanced.t.clone()).bordered(&f, -road.omega_c);
+    // The poles of the loop are those of Fp but −ωc, as its Schur form shows them. Only a loop whose
+    // rightmost pole is near the axis by that reading is tested by `check_stable` (whose verdict and
+    // message decide).
     let (rightmost, largest) = fp_schur.spectrum_extent();
     let clearly_stable = rightmost < -1e-6 * largest.max(1.0);
     if !clearly_stable {
         check_stable(cl, what)?;
     }
-    let xpp = lyapunov_schur(&fp_schur, &wp)?;
-    // Output rows over p: [C_o, d_o].
-    let row = |o: Output| -> DVector<f64> {
-        let mut r = DVector::<f64>::zeros(np);
+    // Everything below is a form of X_b = U Y Uᵀ, so it is evaluated in Fp_b's Schur basis:
+    // rᵀ X_b s = (Uᵀr)ᵀ Y (Uᵀs), with Y from the intensity UᵀW_bU, of rank one without noise
+    // (W g̃ g̃ᵀ, g̃ = Uᵀ S⁻¹ gp, gp = [b_rate; 1]).
+    let u = &fp_schur.u;
+    let gp = DVector::from_fn(np, |i, _| if i < n { cl.b_rate[i] / sd[i] } else { 1.0 });
+    let g = u.tr_mul(&gp);
+    let mut d = &g * g.transpose() * road.intensity;
+    if let Some((gv, v)) = noise {
+        let extra = gv * v * gv.transpose();
+        let extra = DMatrix::from_fn(np, np, |i, j| {
+            if i < n && j < n {
+                extra[(i, j)] / sd[i] / sd[j]
+            } else {
+                0.0
+            }
+        });
+        d += u.transpose() * extra * u;
+    }
+    let y = lyapunov_in_basis(&fp_schur, &d)?;
+    // The vectors of the forms, S-scaled, in columns: the output rows over p, [C_o, d_o], in the
+    // columns of their `Output::index`, then the unit vectors of the plant's four states (for the
+    // state cost); and Uᵀ and Y·Uᵀ of them.
+    let mut r = DMatrix::<f64>::zeros(np, 9);
+    for o in Output::ALL.map(Output::index) {
         for j in 0..n {
-            r[j] = cl.c[(o.index(), j)];
+            r[(j, o)] = cl.c[(o, j)] * sd[j];
         }
-        r[n] = cl.d_disp[o.index()];
-        r
-    };
-    let var = |r: &DVector<f64>| -> f64 { (r.transpose() * &xpp * r)[(0, 0)].max(0.0) };
-    let variances: [f64; 5] = std::array::from_fn(|i| var(&row(Output::ALL[i])));
+        r[(n, o)] = cl.d_disp[o];
+    }
+    for i in 0..4 {
+        r[(i, 5 + i)] = sd[i];
+    }
+    let rt = u.tr_mul(&r);
+    let yrt = &y * &rt;
+    let form = |k: usize| rt.column(k).dot(&yrt.column(k));
+    let variances: [f64; 5] = std::array::from_fn(|o| form(o).max(0.0));
+    let state_cost: f64 = (0..4).map(|i| cost.state[i] * form(5 + i)).sum();
     // The Wk filter on the body acceleration.
     let wk = wk()?;
-    let ca = row(Output::BodyAccel);
+    let accel = Output::BodyAccel.index();
     // v = X_wp·c_a, X_wp the filter/loop cross covariance: A_w X_wp + X_wp Fpᵀ + b (X_pp c_a)ᵀ = 0.
+    // In the coordinates above Z = X_wp S⁻¹ solves it with Fp_b and S⁻¹ X_pp c_a = X_b (S c_a), and
+    // v = Z (S c_a): in the Schur basis the two vectors are Y·(Uᵀ S c_a) and Uᵀ S c_a.
     let [ybv, cv] = rank_one_forms(
         &wk.schur,
         &fp_schur,
         &wk.ub,
-        &(&xpp * &ca),
+        &yrt.column(accel).clone_owned(),
         [&wk.uyb, &wk.uc],
-        &ca,
+        &rt.column(accel).clone_owned(),
     )?;
-    let aw2 = 2.0 * ybv + 2.0 * wk.d * cv + wk.d * wk.d * variances[Output::BodyAccel.index()];
-    let state_cost: f64 = (0..4).map(|i| cost.state[i] * xpp[(i, i)]).sum();
+    let aw2 = 2.0 * ybv + 2.0 * wk.d * cv + wk.d * wk.d * variances[accel];
     let output_cost: f64 = (0..5).map(|i| cost.output[i] * variances[i]).sum();
     let static_load = (plant.sprung_mass + plant.unsprung_mass) * G;
     let figures = RoadFigures {

@@ -1,19 +1,44 @@
 //! Eigenvalues of real matrices (balanced, then a real Schur form), their order, and the damping of a
 //! pole.
 
-use nalgebra::{Complex, DMatrix};
+use std::rc::Rc;
+
+use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::error::{Error, Result};
+use crate::numeric::memo;
 
 /// Largest matrix entry (in magnitude) that balancing handles: a row or column norm of up to ~10 such
 /// entries stays finite.
 pub const MAX_ENTRY: f64 = 1e150;
 
-/// Eigenvalues of a real square matrix, balanced first (an exact diagonal similarity by powers of 2),
-/// then a real Schur form. Sorted by real part, then imaginary part.
-pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
-    if m.is_empty() {
-        return Ok(Vec::new());
+/// The balanced real Schur form of a matrix M: D⁻¹ M D = U T Uᵀ, D an exact diagonal similarity by
+/// powers of 2 ([`super::schur::balance`]), U orthogonal and T quasi-upper-triangular as nalgebra leaves
+/// it; and the eigenvalues read from T, sorted (see [`eigenvalues`]).
+#[derive(Debug)]
+pub struct BalancedSchur {
+    pub d: DVector<f64>,
+    pub u: DMatrix<f64>,
+    pub t: DMatrix<f64>,
+    pub eigenvalues: Vec<Complex<f64>>,
+}
+
+/// [`BalancedSchur`] of a non-empty square matrix, remembered for the last matrix ([`memo::last`]): an
+/// LQR design's acceptance test finds the closed loop's, and the random-road figures that follow on
+/// the same loop (bit for bit) use it again.
+pub fn balanced_schur(m: &DMatrix<f64>) -> Result<Rc<BalancedSchur>> {
+    thread_local! {
+        static LAST: memo::Slot<Result<Rc<BalancedSchur>>> = const { std::cell::RefCell::new(None) };
+    }
+    memo::last(&LAST, &[m], || compute_balanced_schur(m).map(Rc::new))
+}
+
+fn compute_balanced_schur(m: &DMatrix<f64>) -> Result<BalancedSchur> {
+    if m.is_empty() || !m.is_square() {
+        return Err(Error::Numerical {
+            what: "eigenvalues".into(),
+            reason: "the matrix is empty or not square".into(),
+        });
     }
     if !m.iter().all(|v| v.is_finite()) {
         return Err(Error::Numerical {
@@ -29,16 +54,16 @@ pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
         });
     }
     let mut b = m.clone();
-    if b.nrows() > 1 {
-        nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
-    }
-    let schur =
-        nalgebra::Schur::try_new(b, f64::EPSILON, 10_000).ok_or_else(|| Error::NotConverged {
-            what: "eigenvalue (Schur) iteration".into(),
-            iterations: 10_000,
-            residual: f64::NAN,
-        })?;
-    let (_, t) = schur.unpack();
+    let d = if b.nrows() > 1 {
+        super::schur::balance(&mut b)
+    } else {
+        DVector::from_element(1, 1.0)
+    };
+    let (u, t) = super::schur::real_schur(b).ok_or_else(|| Error::NotConverged {
+        what: "eigenvalue (Schur) iteration".into(),
+        iterations: 10_000,
+        residual: f64::NAN,
+    })?;
     let mut ev = block_eigenvalues(&t);
     if ev.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
         return Err(Error::Numerical {
@@ -47,7 +72,21 @@ pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
         });
     }
     sort_complex(&mut ev);
-    Ok(ev)
+    Ok(BalancedSchur {
+        d,
+        u,
+        t,
+        eigenvalues: ev,
+    })
+}
+
+/// Eigenvalues of a real square matrix, balanced first (an exact diagonal similarity by powers of 2),
+/// then a real Schur form ([`balanced_schur`]). Sorted by real part, then imaginary part.
+pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
+    if m.is_empty() {
+        return Ok(Vec::new());
+    }
+    Ok(balanced_schur(m)?.eigenvalues.clone())
 }
 
 /// The eigenvalues of the diagonal blocks of a real quasi-upper-triangular T (nalgebra's real Schur
@@ -132,6 +171,34 @@ pub fn damping(p: Complex<f64>) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_balanced_schur_form_reconstructs_the_matrix_and_is_remembered() {
+        // The paper's plant, whose entries span 1 to 4000 (so D is not the identity).
+        #[rustfmt::skip]
+        let m = DMatrix::from_row_slice(4, 4, &[
+            0.0, 1.0, 0.0, -1.0,
+            -26000.0 / 234.0, -1544.0 / 234.0, 0.0, 1544.0 / 234.0,
+            0.0, 0.0, 0.0, 1.0,
+            26000.0 / 43.0, 1544.0 / 43.0, -100000.0 / 43.0, -1544.0 / 43.0,
+        ]);
+        let s = balanced_schur(&m).unwrap();
+        let d = DMatrix::from_diagonal(&s.d);
+        let d_inv = DMatrix::from_diagonal(&s.d.map(|v| 1.0 / v));
+        let back = &d * &s.u * &s.t * s.u.transpose() * &d_inv;
+        assert!((&back - &m).norm() <= 1e-13 * m.norm());
+        assert!(s.d.iter().all(|v| v.log2().fract() == 0.0), "{}", s.d);
+        assert_eq!(s.eigenvalues, eigenvalues(&m).unwrap());
+        // The same bits give the value kept; other bits (even −0.0 for 0.0) a new one.
+        assert!(Rc::ptr_eq(&s, &balanced_schur(&m.clone()).unwrap()));
+        let mut other = m.clone();
+        other[(0, 0)] = -0.0;
+        assert!(!Rc::ptr_eq(&s, &balanced_schur(&other).unwrap()));
+        // Not square, empty or not finite: an error, not a panic.
+        assert!(balanced_schur(&DMatrix::zeros(2, 3)).is_err());
+        assert!(balanced_schur(&DMatrix::zeros(0, 0)).is_err());
+        assert!(balanced_schur(&DMatrix::from_element(2, 2, f64::NAN)).is_err());
+    }
 
     #[test]
     fn a_real_pair_in_a_2x2_block_is_found_not_nan() {

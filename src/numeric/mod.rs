@@ -9,6 +9,7 @@ pub mod memo;
 pub mod nelder_mead;
 pub mod riccati;
 pub mod rng;
+pub(crate) mod schur;
 pub mod sylvester;
 pub mod zeros;
 

@@ -109,7 +109,7 @@ pub fn check_stabilisable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<()> {
     let mut a = a.clone();
     let mut b = b.clone();
     if n > 1 && a.iter().all(|v| v.abs() <= MAX_ENTRY) {
-        let d = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut a);
+        let d = crate::numeric::schur::balance(&mut a);
         for (i, di) in d.iter().enumerate() {
             b.row_mut(i).scale_mut(1.0 / di);
         }
@@ -332,7 +332,7 @@ impl Scaled {
         let n = a.nrows();
         let mut ab = a.clone();
         let d = if n > 1 && a.iter().all(|v| v.abs() <= MAX_ENTRY) {
-            nalgebra::linalg::balancing::balance_parlett_reinsch(&mut ab)
+            crate::numeric::schur::balance(&mut ab)
         } else {
             DVector::from_element(n, 1.0)
         };
@@ -541,7 +541,7 @@ fn accept(
     b: &DMatrix<f64>,
     g: &DMatrix<f64>,
     q: &DMatrix<f64>,
-    r_inv_bt: &DMatrix<f64>,
+    gain: &Gain,
     attempt: Attempt,
     legacy: bool,
 ) -> Result<CareSolution> {
@@ -569,8 +569,18 @@ fn accept(
             residual: measure,
         });
     }
-    let k = r_inv_bt * &p;
-    let closed = a - b * &k;
+    let (k, closed) = match gain {
+        Gain::Plain { r_inv_bt } => {
+            let k = *r_inv_bt * &p;
+            let closed = a - b * &k;
+            (k, closed)
+        }
+        Gain::Cross(c) => {
+            let k = c.r_chol.solve(&(b.transpose() * &p + c.n.transpose()));
+            let closed = c.a - b * &k;
+            (k, closed)
+        }
+    };
     let closed_loop_eigenvalues = eigenvalues(&closed)?;
     if let Some(bad) = closed_loop_eigenvalues.iter().find(|l| l.re >= 0.0) {
         return Err(Error::NoStabilisingSolution {
@@ -621,18 +631,36 @@ pub fn care(
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
 ) -> Result<CareSolution> {
-    care_of_stabilisable(a, b, q, r, true)
+    care_of_stabilisable(a, b, q, r, true, None)
+}
+
+/// The cross term of [`care_cross`], for the acceptance test: its original A and N and the Cholesky
+/// factor of R, from which the gain is K = R⁻¹(BᵀP + Nᵀ) and the closed loop A − BK.
+struct Cross<'a> {
+    a: &'a DMatrix<f64>,
+    n: &'a DMatrix<f64>,
+    r_chol: &'a nalgebra::linalg::Cholesky<f64, nalgebra::Dyn>,
+}
+
+/// The gain the acceptance test forms from P, and so the closed loop A − BK it checks.
+enum Gain<'a> {
+    /// K = R⁻¹BᵀP on the problem's own A.
+    Plain { r_inv_bt: &'a DMatrix<f64> },
+    /// The cross term's K = R⁻¹(BᵀP + Nᵀ) on its original A.
+    Cross(&'a Cross<'a>),
 }
 
 /// [`care`], with (A, B)'s stabilisability checked first when `check` says so: [`care_cross`] checks
 /// it on its own A (feedback, Ã = A − B R⁻¹Nᵀ, moves no uncontrollable mode), which stays the same
-/// across designs that change only the weights, so the check's memo answers it.
+/// across designs that change only the weights, so the check's memo answers it. With `cross`, the
+/// gain and the closed loop that the acceptance test checks are those of the cross term's equation.
 fn care_of_stabilisable(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
     check: bool,
+    cross: Option<&Cross>,
 ) -> Result<CareSolution> {
     for m in [a, b, q, r] {
         if !all_finite(m) {
@@ -652,7 +680,13 @@ fn care_of_stabilisable(
     let r_inv_bt = r_chol.solve(&b.transpose());
     let g = b * &r_inv_bt;
 
-    let check = |t: Attempt, legacy: bool| accept(a, b, &g, q, &r_inv_bt, t, legacy);
+    let gain = match cross {
+        Some(c) => Gain::Cross(c),
+        None => Gain::Plain {
+            r_inv_bt: &r_inv_bt,
+        },
+    };
+    let check = |t: Attempt, legacy: bool| accept(a, b, &g, q, &gain, t, legacy);
     let first = unscaled(a, b, &g, q, &r_inv_bt);
     let first_p = first.as_ref().ok().map(|t| t.p.clone());
     let first_error = match first.and_then(|t| check(t, true)) {
@@ -724,11 +758,14 @@ pub fn care_cross(
     if [a, b, &a_t, &q_t, r].into_iter().all(all_finite) {
         check_stabilisable_cached(a, b)?;
     }
-    let mut sol = care_of_stabilisable(&a_t, b, &q_t, r, false)?;
-    sol.k = r_chol.solve(&(b.transpose() * &sol.p + n.transpose()));
-    // A − BK = Ã − B R⁻¹BᵀP for this K in exact arithmetic, so the closed-loop eigenvalues are taken
-    // from `care`'s acceptance test, which found (and checked) those of Ã − B R⁻¹BᵀP; they differ
-    // from a second computation on A − BK only by rounding.
+    // The acceptance test checks A − BK for K = R⁻¹(BᵀP + Nᵀ), the loop the gain makes (in exact
+    // arithmetic the same as Ã − B R⁻¹BᵀP), and its eigenvalues are the ones reported.
+    let cross = Cross {
+        a,
+        n,
+        r_chol: &r_chol,
+    };
+    let mut sol = care_of_stabilisable(&a_t, b, &q_t, r, false, Some(&cross))?;
     // The residual of the original equation, relative to the size of its terms.
     let pb_n = &sol.p * b + n;
     let atp = a.transpose() * &sol.p;

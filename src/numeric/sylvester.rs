@@ -34,17 +34,20 @@ impl RealSchur {
                 reason: "the matrix is not square or has non-finite entries".into(),
             });
         }
-        let n = m.nrows();
-        let schur = nalgebra::Schur::try_new(m.clone(), f64::EPSILON, 10_000).ok_or_else(|| {
-            Error::NotConverged {
+        let (u, t) =
+            crate::numeric::schur::real_schur(m.clone()).ok_or_else(|| Error::NotConverged {
                 what: "Schur form".into(),
                 iterations: 10_000,
                 residual: f64::NAN,
-            }
-        })?;
-        let (u, mut t) = schur.unpack();
-        // Clean the strictly lower part: zero below the first subdiagonal, and a subdiagonal entry
-        // that is negligible beside its diagonal neighbours (nalgebra deflates at this level).
+            })?;
+        Ok(RealSchur::from_parts(u, t))
+    }
+
+    /// The form of a real Schur decomposition (U, T) as nalgebra leaves it, with T's strictly lower
+    /// part cleaned: zero below the first subdiagonal, and a subdiagonal entry that is negligible beside
+    /// its diagonal neighbours (nalgebra deflates at this level) set to zero.
+    pub fn from_parts(u: DMatrix<f64>, mut t: DMatrix<f64>) -> RealSchur {
+        let n = t.nrows();
         let mut blocks = Vec::with_capacity(n);
         for j in 0..n {
             for i in (j + 2)..n {
@@ -69,7 +72,7 @@ impl RealSchur {
                 i += 1;
             }
         }
-        Ok(RealSchur { u, t, blocks })
+        RealSchur { u, t, blocks }
     }
 
     /// The largest real part and the largest modulus of the eigenvalues (from the diagonal blocks;
@@ -107,6 +110,22 @@ impl RealSchur {
     /// The order of the matrix.
     pub fn order(&self) -> usize {
         self.t.nrows()
+    }
+
+    /// The real Schur form of the bordered matrix [[M, f], [0, corner]] (M this form's matrix): with
+    /// M = U T Uᵀ it is diag(U, 1) · [[T, Uᵀf], [0, corner]] · diag(U, 1)ᵀ, so no iteration is needed.
+    pub fn bordered(&self, f: &DVector<f64>, corner: f64) -> RealSchur {
+        let n = self.order();
+        let mut u = DMatrix::<f64>::zeros(n + 1, n + 1);
+        u.view_mut((0, 0), (n, n)).copy_from(&self.u);
+        u[(n, n)] = 1.0;
+        let mut t = DMatrix::<f64>::zeros(n + 1, n + 1);
+        t.view_mut((0, 0), (n, n)).copy_from(&self.t);
+        t.view_mut((0, n), (n, 1)).copy_from(&self.u.tr_mul(f));
+        t[(n, n)] = corner;
+        let mut blocks = self.blocks.clone();
+        blocks.push((n, 1));
+        RealSchur { u, t, blocks }
     }
 }
 
@@ -272,29 +291,30 @@ pub fn sylvester(a: &RealSchur, b: &RealSchur, c: &DMatrix<f64>) -> Result<DMatr
 
 /// The bilinear forms `left[i]ᵀ X w` of the solution X of A X + X Bᵀ + c mᵀ = 0 (C of rank one),
 /// without forming X: with X = Ua Y Ubᵀ, Y solves Ta Y + Y Tbᵀ = −(Uaᵀc)(Ubᵀm)ᵀ, and each form is
-/// (Uaᵀ left[i])ᵀ Y (Ubᵀ w). `ua_c` and `ua_left` are those products in A's Schur basis, which a caller
-/// with a fixed A computes once.
+/// (Uaᵀ left[i])ᵀ Y (Ubᵀ w). Every vector is given in its matrix's Schur basis: `ua_c` = Uaᵀc and
+/// `ua_left` = Uaᵀ left (which a caller with a fixed A computes once), `ub_m` = Ubᵀm and `ub_w` = Ubᵀw.
 pub fn rank_one_forms<const L: usize>(
     a: &RealSchur,
     b: &RealSchur,
     ua_c: &DVector<f64>,
-    m: &DVector<f64>,
+    ub_m: &DVector<f64>,
     ua_left: [&DVector<f64>; L],
-    w: &DVector<f64>,
+    ub_w: &DVector<f64>,
 ) -> Result<[f64; L]> {
     let (n, k) = (a.order(), b.order());
-    let fits =
-        ua_c.len() == n && m.len() == k && w.len() == k && ua_left.iter().all(|l| l.len() == n);
+    let fits = ua_c.len() == n
+        && ub_m.len() == k
+        && ub_w.len() == k
+        && ua_left.iter().all(|l| l.len() == n);
     if !fits {
         return Err(Error::Numerical {
             what: "Sylvester equation".into(),
             reason: "the vectors do not fit the matrices".into(),
         });
     }
-    let (mt, wt) = (b.u.tr_mul(m), b.u.tr_mul(w));
-    let mut d = DMatrix::<f64>::from_fn(n, k, |i, j| -(ua_c[i] * mt[j]));
+    let mut d = DMatrix::<f64>::from_fn(n, k, |i, j| -(ua_c[i] * ub_m[j]));
     solve_triangular(a, b, &mut d)?;
-    let yw = &d * &wt;
+    let yw = &d * ub_w;
     let forms = ua_left.map(|l| l.dot(&yw));
     if forms.iter().any(|f| !f.is_finite()) {
         return Err(Error::Numerical {
@@ -303,6 +323,28 @@ pub fn rank_one_forms<const L: usize>(
         });
     }
     Ok(forms)
+}
+
+/// Solves F X + X Fᵀ + W = 0 (W symmetric) in F's Schur basis: given D = UᵀWU, the symmetric Y with
+/// T Y + Y Tᵀ + D = 0, so that X = U Y Uᵀ. A caller that needs only forms of X, rᵀXs = (Uᵀr)ᵀ Y (Uᵀs),
+/// saves the two products each way of [`lyapunov_schur`].
+pub fn lyapunov_in_basis(f: &RealSchur, d: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    if d.shape() != (f.order(), f.order()) {
+        return Err(Error::Numerical {
+            what: "Lyapunov equation".into(),
+            reason: "W does not fit F".into(),
+        });
+    }
+    let mut y = -d;
+    solve_triangular(f, f, &mut y)?;
+    let y = (&y + y.transpose()) * 0.5;
+    if !all_finite(&y) {
+        return Err(Error::Numerical {
+            what: "Lyapunov equation".into(),
+            reason: "non-finite solution".into(),
+        });
+    }
+    Ok(y)
 }
 
 /// Solves F X + X Fᵀ + W = 0 for symmetric W, given the real Schur form of F. The result is
@@ -350,6 +392,28 @@ mod tests {
         assert!((x[(0, 0)] - vx).abs() <= 1e-14 * vx, "{}", x[(0, 0)]);
         assert!((x[(1, 1)] - vv).abs() <= 1e-14 * vv, "{}", x[(1, 1)]);
         assert!(x[(0, 1)].abs() <= 1e-15 * vv);
+    }
+
+    #[test]
+    fn lyapunov_in_the_schur_basis_gives_the_closed_form_through_forms() {
+        // The oscillator above (lightly and heavily damped: complex and real blocks), its variances
+        // as forms eᵢᵀXeᵢ = (Uᵀeᵢ)ᵀ Y (Uᵀeᵢ) of the solution in the Schur basis.
+        for (z, om) in [(0.1, 7.0), (3.0, 2.0)] {
+            let f = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -om * om, -2.0 * z * om]);
+            let w = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, 1.0]);
+            let s = RealSchur::new(&f).unwrap();
+            let y = lyapunov_in_basis(&s, &(s.u.transpose() * &w * &s.u)).unwrap();
+            assert_eq!(y, y.transpose());
+            let form = |i: usize| {
+                let e = s.u.row(i).transpose();
+                e.dot(&(&y * &e))
+            };
+            let (vx, vv) = (1.0 / (4.0 * z * om.powi(3)), 1.0 / (4.0 * z * om));
+            assert!((form(0) - vx).abs() <= 1e-14 * vx, "ζ = {z}: {}", form(0));
+            assert!((form(1) - vv).abs() <= 1e-14 * vv, "ζ = {z}: {}", form(1));
+        }
+        let s = RealSchur::new(&DMatrix::from_element(1, 1, -1.0)).unwrap();
+        assert!(lyapunov_in_basis(&s, &DMatrix::zeros(2, 2)).is_err());
     }
 
     /// A deterministic xorshift generator of numbers in [−½, ½).
@@ -406,7 +470,8 @@ mod tests {
             let xw = &x * &w;
             let want = [u1.dot(&xw), u2.dot(&xw)];
             let (uc, uu1, uu2) = (sa.u.tr_mul(&c), sa.u.tr_mul(&u1), sa.u.tr_mul(&u2));
-            let got = rank_one_forms(&sa, &sb, &uc, &mv, [&uu1, &uu2], &w).unwrap();
+            let (um, uw) = (sb.u.tr_mul(&mv), sb.u.tr_mul(&w));
+            let got = rank_one_forms(&sa, &sb, &uc, &um, [&uu1, &uu2], &uw).unwrap();
             // Relative to the size of the terms the form sums, |u|·|X|·|w|.
             for (k, (g, e)) in got.iter().zip(want).enumerate() {
                 let size = [&u1, &u2][k].norm() * x.norm() * w.norm();
@@ -440,6 +505,34 @@ mod tests {
         let (re, modulus) = s.spectrum_extent();
         assert!((re - 0.25).abs() <= 1e-15, "{re}");
         assert!((modulus - 4.0).abs() <= 1e-15, "{modulus}");
+    }
+
+    #[test]
+    fn a_bordered_form_is_a_real_schur_form_of_the_bordered_matrix() {
+        // [[M, f], [0, c]] = U T Uᵀ with U orthogonal and T quasi-upper-triangular, and its
+        // Lyapunov solution that of the bordered matrix's own Schur form.
+        let mut next = uniform(0x5DEECE66D);
+        for n in [1, 4, 7] {
+            let (m, _) = stable_pair(&mut next, n, 1);
+            let f = DVector::from_fn(n, |_, _| next());
+            let mut big = DMatrix::<f64>::zeros(n + 1, n + 1);
+            big.view_mut((0, 0), (n, n)).copy_from(&m);
+            big.view_mut((0, n), (n, 1)).copy_from(&f);
+            big[(n, n)] = -3.0;
+            let s = RealSchur::new(&m).unwrap().bordered(&f, -3.0);
+            let back = &s.u * &s.t * s.u.transpose();
+            assert!((&back - &big).norm() <= 1e-14 * big.norm(), "n = {n}");
+            let gram = s.u.transpose() * &s.u;
+            assert!((gram - DMatrix::<f64>::identity(n + 1, n + 1)).norm() <= 1e-14);
+            assert_eq!(s.blocks.last(), Some(&(n, 1)));
+            assert!((0..=n).all(|j| ((j + 2)..=n).all(|i| s.t[(i, j)] == 0.0)));
+            let w = DMatrix::from_fn(n + 1, n + 1, |i, j| if i == j { 1.0 } else { 0.0 });
+            let (x, y) = (
+                lyapunov_schur(&s, &w).unwrap(),
+                lyapunov_schur(&RealSchur::new(&big).unwrap(), &w).unwrap(),
+            );
+            assert!((&x - &y).norm() <= 1e-12 * y.norm(), "n = {n}");
+        }
     }
 
     #[test]

@@ -30,7 +30,7 @@ pub fn siso_zeros(
     let mut c_work = c.clone();
     if a_work.nrows() > 1 && a_work.iter().all(|v| v.is_finite() && v.abs() <= MAX_ENTRY) {
         // A_bal = D⁻¹ A D, so b_bal = D⁻¹ b and c_bal = c D; the zeros do not change.
-        let dg = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut a_work);
+        let dg = crate::numeric::schur::balance(&mut a_work);
         for i in 0..dg.len() {
             b_work[i] /= dg[i];
             c_work[i] *= dg[i];
