@@ -138,11 +138,12 @@ def main():
     for q, r in CASES:
         cfg = {"lqr": {"weighting": "state", "q": [float(v) for v in q], "r": float(r)},
                "road": {"class": "C", "speed_kmh": 72.0}}
-        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as fh:
+        with tempfile.NamedTemporaryFile("w", suffix=".json") as fh:
             json.dump(cfg, fh)
-        run = lambda cmd: json.loads(subprocess.check_output([SPRUNG, cmd, "--config", fh.name]))
-        k = run("lqr")["k"]
-        ours = run("rms")["lqr"]
+            fh.flush()
+            run = lambda cmd: json.loads(subprocess.check_output([SPRUNG, cmd, "--config", fh.name]))
+            k = run("lqr")["k"]
+            ours = run("rms")["lqr"]
         ref = exact(q, r, k)
         errors = {key: abs(mp.mpf(repr(ours[key])) - v) / abs(v) for key, v in ref.items()}
         for key, e in errors.items():

@@ -217,9 +217,10 @@ pub fn figures_with_noise(
     }
     let n = cl.order();
     let np = n + 1;
-    // The loop's balanced real Schur form D⁻¹AD = U T Uᵀ (D a diagonal of powers of 2). For an LQR
-    // loop designed on this plant the design's acceptance test has just found it, and
-    // `balanced_schur` remembers it.
+    // The loop's balanced real Schur form D⁻¹AD = U T Uᵀ (D a diagonal of powers of 2). When the
+    // figures follow the design of this very loop (a trade-off map's point, Tune PID's LQR), the
+    // design's acceptance test has just found it and `balanced_schur` remembers it; otherwise (another
+    // loop's eigenvalues came between, or the plant is not the vehicle designed on) it is computed.
     let balanced = match balanced_schur(&cl.a) {
         Ok(b) => b,
         Err(e) => {
@@ -253,6 +254,12 @@ pub fn figures_with_noise(
     let g = u.tr_mul(&gp);
     let mut d = &g * g.transpose() * road.intensity;
     if let Some((gv, v)) = noise {
+        if gv.nrows() != n || !v.is_square() || v.nrows() != gv.ncols() {
+            return Err(Error::Numerical {
+                what: format!("{what}: random-road figures"),
+                reason: "the sensor noise's matrices do not fit the loop".into(),
+            });
+        }
         let extra = gv * v * gv.transpose();
         let extra = DMatrix::from_fn(np, np, |i, j| {
             if i < n && j < n {
@@ -332,4 +339,64 @@ pub fn assess(s: &Scenario, design: &LqrDesign) -> [Result<RoadFigures>; 3] {
         let cl = closed_loop::build(s, w, &design.k);
         figures(&cl, &plant, &road, &cost, w.key())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::closed_loop;
+
+    #[test]
+    fn the_sensor_noise_term_equals_that_of_the_unscaled_covariance() {
+        // The LQR loop of the paper's case (its balancing is not the identity) with a second noise of
+        // intensity V through Gv: the figures' increase in force² and in the cost against a plain
+        // Lyapunov solve of Fp Xn + Xn Fpᵀ + S Gv V Gvᵀ Sᵀ = 0 on the unscaled Fp (the increase is
+        // linear in the intensity, so the road's part cancels).
+        let s = Scenario::default();
+        let d = crate::core::lqr::design(&s.vehicle, &s.lqr).unwrap();
+        let cl = closed_loop::build(&s, Suspension::Lqr, &d.k);
+        assert!(balanced_schur(&cl.a).unwrap().d.iter().any(|&v| v != 1.0));
+        let (road, cost, plant) = (
+            RoadModel::of(&s.road),
+            CostWeights::of(&s.lqr),
+            s.plant_vehicle(),
+        );
+        let n = cl.order();
+        let gv = DMatrix::from_fn(n, 2, |i, j| [0.3, -2.0, 0.05, 7.0][i] * (1.0 + j as f64));
+        let v = DMatrix::from_row_slice(2, 2, &[2e-6, 1e-7, 1e-7, 5e-7]);
+        let quiet = figures(&cl, &plant, &road, &cost, "lqr").unwrap();
+        let noisy = figures_with_noise(
+            &cl,
+            &plant,
+            &road,
+            &cost,
+            "lqr",
+            Some(&(gv.clone(), v.clone())),
+        )
+        .unwrap();
+        let xn = lyapunov_schur(
+            &RealSchur::new(&cl.a).unwrap(),
+            &(&gv * &v * gv.transpose()),
+        )
+        .unwrap();
+        let force_row = cl.c.row(Output::Force.index()).transpose();
+        let force2 = force_row.dot(&(&xn * &force_row));
+        let got = noisy.force.powi(2) - quiet.force.powi(2);
+        assert!((got - force2).abs() <= 1e-9 * force2, "{got} vs {force2}");
+        let cost2: f64 = (0..4).map(|i| cost.state[i] * xn[(i, i)]).sum::<f64>()
+            + cost.output[Output::Force.index()] * force2;
+        let got = noisy.lqr_cost - quiet.lqr_cost;
+        assert!((got - cost2).abs() <= 1e-9 * cost2, "{got} vs {cost2}");
+        // Matrices that do not fit the loop: an error that says so, not a panic or a silent cut.
+        for (gv, v) in [
+            (DMatrix::zeros(n + 1, 2), v.clone()),
+            (DMatrix::zeros(n - 1, 2), v.clone()),
+            (gv.clone(), DMatrix::zeros(3, 3)),
+            (gv.clone(), DMatrix::zeros(2, 3)),
+        ] {
+            let e =
+                figures_with_noise(&cl, &plant, &road, &cost, "lqr", Some(&(gv, v))).unwrap_err();
+            assert!(e.to_string().contains("noise"), "{e}");
+        }
+    }
 }

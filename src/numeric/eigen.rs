@@ -13,7 +13,7 @@ use crate::numeric::memo;
 pub const MAX_ENTRY: f64 = 1e150;
 
 /// The balanced real Schur form of a matrix M: D⁻¹ M D = U T Uᵀ, D an exact diagonal similarity by
-/// powers of 2 ([`super::schur::balance`]), U orthogonal and T quasi-upper-triangular as nalgebra leaves
+/// powers of 2 (Parlett–Reinsch balancing), U orthogonal and T quasi-upper-triangular as nalgebra leaves
 /// it; and the eigenvalues read from T, sorted (see [`eigenvalues`]).
 #[derive(Debug)]
 pub struct BalancedSchur {
@@ -188,6 +188,7 @@ mod tests {
         let back = &d * &s.u * &s.t * s.u.transpose() * &d_inv;
         assert!((&back - &m).norm() <= 1e-13 * m.norm());
         assert!(s.d.iter().all(|v| v.log2().fract() == 0.0), "{}", s.d);
+        assert!(s.d.iter().any(|&v| v != 1.0), "{}", s.d);
         assert_eq!(s.eigenvalues, eigenvalues(&m).unwrap());
         // The same bits give the value kept; other bits (even −0.0 for 0.0) a new one.
         assert!(Rc::ptr_eq(&s, &balanced_schur(&m.clone()).unwrap()));

@@ -46,7 +46,8 @@ impl RealSchur {
     /// The form of a real Schur decomposition (U, T) as nalgebra leaves it, with T's strictly lower
     /// part cleaned: zero below the first subdiagonal, and a subdiagonal entry that is negligible beside
     /// its diagonal neighbours (nalgebra deflates at this level) set to zero.
-    pub fn from_parts(u: DMatrix<f64>, mut t: DMatrix<f64>) -> RealSchur {
+    pub(crate) fn from_parts(u: DMatrix<f64>, mut t: DMatrix<f64>) -> RealSchur {
+        debug_assert!(t.is_square() && u.shape() == t.shape());
         let n = t.nrows();
         let mut blocks = Vec::with_capacity(n);
         for j in 0..n {
@@ -114,8 +115,9 @@ impl RealSchur {
 
     /// The real Schur form of the bordered matrix [[M, f], [0, corner]] (M this form's matrix): with
     /// M = U T Uᵀ it is diag(U, 1) · [[T, Uᵀf], [0, corner]] · diag(U, 1)ᵀ, so no iteration is needed.
-    pub fn bordered(&self, f: &DVector<f64>, corner: f64) -> RealSchur {
+    pub(crate) fn bordered(&self, f: &DVector<f64>, corner: f64) -> RealSchur {
         let n = self.order();
+        debug_assert_eq!(f.len(), n);
         let mut u = DMatrix::<f64>::zeros(n + 1, n + 1);
         u.view_mut((0, 0), (n, n)).copy_from(&self.u);
         u[(n, n)] = 1.0;
