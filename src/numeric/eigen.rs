@@ -172,16 +172,23 @@ pub fn damping(p: Complex<f64>) -> (f64, f64) {
 mod tests {
     use super::*;
 
+    /// Eq. (4)'s A for masses ms, mus, suspension stiffness ks and damping bs, tyre stiffness kus (no
+    /// tyre damping). The numeric layer does not see `core::plant`, so the tests write it here.
+    fn quarter_car(ms: f64, mus: f64, ks: f64, bs: f64, kus: f64) -> DMatrix<f64> {
+        #[rustfmt::skip]
+        let a = DMatrix::from_row_slice(4, 4, &[
+            0.0, 1.0, 0.0, -1.0,
+            -ks / ms, -bs / ms, 0.0, bs / ms,
+            0.0, 0.0, 0.0, 1.0,
+            ks / mus, bs / mus, -kus / mus, -bs / mus,
+        ]);
+        a
+    }
+
     #[test]
     fn the_balanced_schur_form_reconstructs_the_matrix_and_is_remembered() {
         // The paper's plant, whose entries span 1 to 4000 (so D is not the identity).
-        #[rustfmt::skip]
-        let m = DMatrix::from_row_slice(4, 4, &[
-            0.0, 1.0, 0.0, -1.0,
-            -26000.0 / 234.0, -1544.0 / 234.0, 0.0, 1544.0 / 234.0,
-            0.0, 0.0, 0.0, 1.0,
-            26000.0 / 43.0, 1544.0 / 43.0, -100000.0 / 43.0, -1544.0 / 43.0,
-        ]);
+        let m = quarter_car(234.0, 43.0, 26000.0, 1544.0, 100000.0);
         let s = balanced_schur(&m).unwrap();
         let d = DMatrix::from_diagonal(&s.d);
         let d_inv = DMatrix::from_diagonal(&s.d.map(|v| 1.0 / v));
@@ -265,14 +272,8 @@ mod tests {
         // [[1, 1], [1e-20, 1]]: 1 ± 1e-10, which the trace-determinant form loses entirely.
         let (l1, l2) = eigenvalues_2x2(1.0, 1.0, 1e-20, 1.0);
         assert_eq!((l1.re, l2.re), (1.0 + 1e-10, 1.0 - 1e-10));
-        // A complex pair: the same bits as nalgebra's `complex_eigenvalues`, on the plant of the paper.
-        #[rustfmt::skip]
-        let a = DMatrix::from_row_slice(4, 4, &[
-            0.0, 1.0, 0.0, -1.0,
-            -16000.0 / 250.0, -1000.0 / 250.0, 0.0, 1000.0 / 250.0,
-            0.0, 0.0, 0.0, 1.0,
-            16000.0 / 40.0, 1000.0 / 40.0, -160000.0 / 40.0, -1000.0 / 40.0,
-        ]);
+        // A complex pair: the same bits as nalgebra's `complex_eigenvalues`, on a quarter car.
+        let a = quarter_car(250.0, 40.0, 16000.0, 1000.0, 160000.0);
         let mut b = a.clone();
         nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
         let schur = nalgebra::Schur::try_new(b, f64::EPSILON, 10_000).unwrap();

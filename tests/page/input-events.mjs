@@ -9,20 +9,15 @@
 //   the track (the slider keeps the focus, so the pole locus is shown, as for a user).
 // Both read compute and draw from #status after each update. INPUT_MOVES overrides the 40 clicks;
 // SKIP_SCRIPTED=1 runs only the clicks. `data-detail` of #status, if a build writes it, is summarised too.
-import { chromium } from 'playwright-core';
 import fs from 'node:fs';
 import path from 'node:path';
-import { serve } from './serve.mjs';
+import { openPage, serve } from './serve.mjs';
 const args = process.argv.slice(2);
 const dist = path.resolve(args[0] || 'target/dist-release');
 const out = args[1];
 const moves = Number(args[2] || 100);
 const { server, base } = await serve(dist);
-const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--no-first-run'] });
-const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
-const page = await context.newPage();
-const errors = [];
-page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+const { browser, page, errors } = await openPage();
 await page.goto(base, { waitUntil: 'load' });
 await page.waitForFunction(() => document.querySelector('#status')?.dataset.warm === '1', null, { timeout: 30000 });
 const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.floor(p * (s.length - 1) + 0.5))]; };

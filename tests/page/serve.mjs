@@ -2,7 +2,13 @@
 // server): one server for every page script (check.mjs, axe.mjs, input-events.mjs, tune-frames.mjs).
 //
 //   const { server, base } = await serve(dist);   // base: http://127.0.0.1:PORT/sprung/
+//
+// and, for the hand-run measurements (input-events.mjs, tune-frames.mjs), one headless page at
+// 1280×800 with its console errors collected:
+//
+//   const { browser, page, errors } = await openPage();
 import http from 'node:http';
+import { chromium } from 'playwright-core';
 import fs from 'node:fs';
 import path from 'node:path';
 
@@ -25,4 +31,13 @@ export async function serve(dist) {
   });
   await new Promise((r) => server.listen(0, '127.0.0.1', r));
   return { server, base: `http://127.0.0.1:${server.address().port}${SUB}/` };
+}
+
+export async function openPage() {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--no-first-run'] });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  return { browser, page, errors };
 }

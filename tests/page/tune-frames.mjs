@@ -7,20 +7,15 @@
 // the page's own work, the longest interval between two animation frames (which also holds the
 // browser's own style, layout and paint) with the intervals over 20 ms (ms@frame, t: while tuning),
 // and the frames after the tuner's last slice. The budgets (BENCHMARKS.md): 3 s and 16 ms.
-import { chromium } from 'playwright-core';
 import path from 'node:path';
-import { serve } from './serve.mjs';
+import { openPage, serve } from './serve.mjs';
 import { tuneOnce } from './tune-run.mjs';
 
 const args = process.argv.slice(2);
 const dist = path.resolve(args[0] || 'target/dist-release');
 const runs = Number(args[1] || 5);
 const { server, base } = await serve(dist);
-const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--no-first-run'] });
-const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
-const page = await context.newPage();
-const errors = [];
-page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+const { browser, page, errors } = await openPage();
 const results = [];
 for (let i = 0; i < runs; i++) {
   await page.goto(base + '#v=1', { waitUntil: 'load' });
