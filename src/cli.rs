@@ -412,7 +412,7 @@ fn dispatch(a: &Args, out: &mut dyn Write) -> std::result::Result<(), Failure> {
             write_simulate_csv(&analysis, &mut w)?;
             w.flush()?;
         }
-        "metrics" => write_json(out, &metrics_report(&Analysis::run(&scenario)?))?,
+        "metrics" => write_json(out, &metrics_report(&Analysis::figures(&scenario)?))?,
         "poles" => write_json(out, &poles_report(&scenario)?)?,
         "report" => {
             let report = Report::run(&scenario)?;

@@ -230,3 +230,60 @@ fn a_staged_update_equals_a_whole_one_and_commits_only_at_the_end() {
     drop(job);
     assert_eq!(engine.last().unwrap(), &staged);
 }
+
+/// `Analysis::figures` (what `sprung metrics` prints) is `Analysis::run` with the traces left out:
+/// every other field equal, for every preset, a step and a random road, a sampled loop with a clipped
+/// actuator, and a PID loop with more controller states.
+#[test]
+fn the_figures_without_traces_equal_those_of_a_whole_run() {
+    use sprung::core::scenario::{Preset, RoadKind};
+    let mut cases: Vec<Scenario> = Preset::ALL.iter().map(|p| p.scenario()).collect();
+    for kind in [RoadKind::Step, RoadKind::Iso8608] {
+        let mut s = Scenario::default();
+        s.road.kind = kind;
+        cases.push(s);
+    }
+    let mut hardware = Scenario::default();
+    hardware.controller.sample_time = 0.005;
+    hardware.actuator.max_force = Some(500.0);
+    cases.push(hardware);
+    let mut pid = Scenario::default();
+    pid.pid.travel.kd = 1e3;
+    pid.pid.travel.ki = 1.27e4;
+    cases.push(pid);
+    for s in &cases {
+        let whole = Analysis::run(s).unwrap();
+        let figures = Analysis::figures(s).unwrap();
+        for (f, w) in figures.suspensions.iter().zip(&whole.suspensions) {
+            assert!(f.trace.signals.iter().all(Vec::is_empty), "{:?}", f.which);
+            assert_eq!(w.trace.signals[0].len(), whole.t.len());
+        }
+        let mut without = whole.clone();
+        for r in &mut without.suspensions {
+            r.trace = Default::default();
+        }
+        assert_eq!(figures, without, "{s:?}");
+    }
+}
+
+/// The comfort figures that the simulation's pass computes on the way (the weighted moments) are those
+/// of `comfort::assess` on the stored trace, bit for bit.
+#[test]
+fn the_comfort_figures_of_the_pass_equal_those_of_the_trace() {
+    use sprung::core::comfort::{assess, WkFilter};
+    use sprung::core::scenario::Preset;
+    for p in Preset::ALL {
+        let s = p.scenario();
+        let a = Analysis::run(&s).unwrap();
+        let wk = WkFilter::new(s.dt).unwrap();
+        for r in &a.suspensions {
+            let want = assess(&a.t, &r.trace, &s.plant_vehicle(), s.road.start, &wk);
+            assert_eq!(format!("{:?}", r.comfort), format!("{want:?}"), "{p:?}");
+            assert_eq!(
+                r.comfort.weighted_rms_accel.to_bits(),
+                want.weighted_rms_accel.to_bits()
+            );
+            assert_eq!(r.comfort.vdv.to_bits(), want.vdv.to_bits());
+        }
+    }
+}

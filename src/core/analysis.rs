@@ -9,6 +9,7 @@ use serde::Serialize;
 use crate::core::closed_loop::{self, ClosedLoop};
 use crate::core::comfort::{self, Comfort, WkFilter};
 use crate::core::hardware::{self, Gains};
+use crate::core::lanes;
 use crate::core::lqr::{self, LqrDesign};
 use crate::core::metrics::{extremes, step_metrics, Extremes, StepMetrics};
 use crate::core::poles::{self, PoleZero};
@@ -69,6 +70,22 @@ impl Analysis {
         let mut job = engine.begin(s)?;
         while !engine.step(&mut job) {}
         Ok(engine.commit(job))
+    }
+
+    /// [`Analysis::run`] without the traces: every figure the same, every suspension's trace empty
+    /// (what `sprung metrics` prints). With the native pass (`core::lanes`) the suspensions are taken one
+    /// after another, each simulated into the buffers of the one before, so that a one-off run
+    /// touches a third of the memory (first-touch page faults are a third of a short run's time).
+    pub fn figures(s: &Scenario) -> Result<Analysis> {
+        let mut engine = Engine::default();
+        let mut job = engine.begin(s)?;
+        job.pass.set_lean();
+        while !engine.step(&mut job) {}
+        let mut a = engine.commit(job);
+        for r in &mut a.suspensions {
+            r.trace = Arc::default();
+        }
+        Ok(a)
     }
 
     pub fn get(&self, which: Suspension) -> &SuspensionResult {
@@ -377,6 +394,7 @@ impl Engine {
             slots,
             wk,
             traces: vec![None, None, None],
+            pass: lanes::JobState::default(),
             comforts: vec![None, None, None],
             results: Vec::with_capacity(3),
             stage: 0,
@@ -388,10 +406,14 @@ impl Engine {
     /// figures). Returns true when
     /// nothing is left to do.
     pub fn step(&mut self, job: &mut Job) -> bool {
-        let stage = job.stage;
-        if stage >= Job::STAGES {
+        if job.stage >= Job::STAGES {
             return true;
         }
+        // Without traces, one suspension after another (see `Analysis::figures`).
+        let stage = match job.pass.lean() {
+            true => [0, 3, 6, 1, 4, 7, 2, 5, 8][job.stage],
+            false => job.stage,
+        };
         let s = &job.scenario;
         if stage < 3 {
             let which = Suspension::ALL[stage];
@@ -410,7 +432,15 @@ impl Engine {
                             let (trace, figures) = sm.run(&job.zr);
                             (Arc::new(trace), Some(figures))
                         }
-                        None => (Arc::new(slot.discrete.run(&job.zr)), None),
+                        None => {
+                            // The weighted moments in the simulation's pass, where it applies.
+                            let from = || crate::core::metrics::index_before(&job.t, s.road.start);
+                            let pass = &mut job.pass;
+                            match pass.simulate(stage, &slot.discrete, &job.wk, &job.zr, from) {
+                                Some(trace) => (Arc::new(trace), None),
+                                None => (Arc::new(slot.discrete.run(&job.zr)), None),
+                            }
+                        }
                     }
                 }
             };
@@ -437,12 +467,13 @@ impl Engine {
             let previous = self.last.as_ref().map(|l| l.get(which));
             job.comforts[i] = match (previous, &job.traces[i]) {
                 (Some(p), _) if !job.rec.simulated[i] => Some(p.comfort),
-                (_, Some(trace)) => Some(comfort::assess(
+                (_, Some(trace)) => Some(comfort::assess_with(
                     &job.t,
                     trace,
                     &s.plant_vehicle(),
                     s.road.start,
                     &job.wk,
+                    job.pass.take_moments(i),
                 )),
                 (_, None) => None,
             };
@@ -471,10 +502,12 @@ impl Engine {
                     .collect(),
             };
             let slot = &job.slots[i];
+            let extremes = extremes(&trace);
+            let trace = job.pass.recycle(trace);
             job.results.push(SuspensionResult {
                 which,
                 closed_loop: slot.closed_loop.clone(),
-                extremes: extremes(&trace),
+                extremes,
                 trace,
                 metrics,
                 pole_zero: slot.pole_zero.clone(),
@@ -544,6 +577,8 @@ pub struct Job {
     slots: Vec<LoopSlot>,
     wk: WkFilter,
     traces: Vec<Option<Arc<Trace>>>,
+    /// The native simulation pass's moments and buffers ([`lanes`]).
+    pass: lanes::JobState,
     comforts: Vec<Option<comfort::Comfort>>,
     results: Vec<SuspensionResult>,
     stage: usize,

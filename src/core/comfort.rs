@@ -201,6 +201,18 @@ impl WkFilter {
         self.dt
     }
 
+    /// Φ (row-major 9×9), Γ and the output row of the filter of [`wk_state_space`], when it has the
+    /// cascade's pattern (see [`WkFilter::each`]): what [`crate::core::lanes`] runs in lanes.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    pub(crate) fn cascade(&self) -> Option<(&[f64], &[f64], &[f64])> {
+        let (ends, c_start) = self.pattern();
+        (self.n == 9 && ends[..] == CASCADE_ENDS && c_start == CASCADE_C_START).then_some((
+            &self.phi[..],
+            &self.gamma[..],
+            &self.c[..],
+        ))
+    }
+
     /// The weighted signal of `u` (one value per sample, linear between), from rest.
     ///
     /// The four sections are in cascade, so Φ is block lower-triangular: each row is summed only up to
@@ -410,8 +422,8 @@ pub struct Comfort {
 }
 
 /// The running sums of [`stats`]: Σy², Σy⁴, the peak |y| and the count.
-#[derive(Default)]
-struct Moments {
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Moments {
     s2: f64,
     s4: f64,
     peak: f64,
@@ -419,7 +431,8 @@ struct Moments {
 }
 
 impl Moments {
-    fn add(&mut self, v: f64) {
+    #[inline(always)]
+    pub(crate) fn add(&mut self, v: f64) {
         let v2 = v * v;
         self.s2 += v2;
         self.s4 += v2 * v2;
@@ -473,12 +486,7 @@ fn stats(y: &[f64], dt: f64) -> (f64, f64, f64) {
 /// that stores nothing: the same sums in the same order, so the same bits. Only when y² or y⁴
 /// overflows is the weighted signal stored, for [`stats`]'s scaled sums.
 fn weighted_stats(filter: &WkFilter, u: &[f64], from: usize) -> (f64, f64, f64) {
-    let mut m = Moments::default();
-    filter.each(u, |k, v| {
-        if k >= from {
-            m.add(v);
-        }
-    });
+    let m = weighted_moments(filter, u, from);
     if m.count == 0 {
         return (0.0, 0.0, 0.0);
     }
@@ -487,6 +495,17 @@ fn weighted_stats(filter: &WkFilter, u: &[f64], from: usize) -> (f64, f64, f64) 
         return stats(&y[from..], filter.dt());
     }
     m.figures(filter.dt())
+}
+
+/// The running sums of the signal `u` weighted by `filter`, over the samples from index `from` on.
+pub(crate) fn weighted_moments(filter: &WkFilter, u: &[f64], from: usize) -> Moments {
+    let mut m = Moments::default();
+    filter.each(u, |k, v| {
+        if k >= from {
+            m.add(v);
+        }
+    });
+    m
 }
 
 /// The dynamic tyre load coefficient: the standard deviation of `force` over `window` (two passes: the
@@ -510,11 +529,45 @@ pub fn weighted_rms(filter: &WkFilter, u: &[f64], from: usize) -> f64 {
 /// `start`; `filter` must be made for the trace's time step.
 pub fn assess(t: &[f64], trace: &Trace, plant: &Vehicle, start: f64, filter: &WkFilter) -> Comfort {
     let i0 = index_before(t, start);
-    let (aw, peak, vdv) = weighted_stats(filter, trace.get(Output::BodyAccel), i0);
+    let weighted = weighted_stats(filter, trace.get(Output::BodyAccel), i0);
+    figures_of(trace, plant, i0, filter.dt(), weighted)
+}
+
+/// [`assess`], with the moments of the weighted body acceleration from `index_before(t, start)` on
+/// when they are known already (from the simulation's pass, [`crate::core::lanes`]). Moments that
+/// overflowed, or are not finite, are recomputed, as [`assess`] computes them.
+#[inline(always)]
+pub(crate) fn assess_with(
+    t: &[f64],
+    trace: &Trace,
+    plant: &Vehicle,
+    start: f64,
+    filter: &WkFilter,
+    moments: Option<Moments>,
+) -> Comfort {
+    let known = moments
+        .filter(|m| m.count > 0 && m.s2.is_finite() && m.s4.is_finite() && m.peak.is_finite());
+    match known {
+        Some(m) => {
+            let i0 = index_before(t, start);
+            figures_of(trace, plant, i0, filter.dt(), m.figures(filter.dt()))
+        }
+        None => assess(t, trace, plant, start, filter),
+    }
+}
+
+/// The figures of [`assess`] from the weighted body acceleration's (aw, peak, VDV), over the samples
+/// from `i0` on.
+fn figures_of(
+    trace: &Trace,
+    plant: &Vehicle,
+    i0: usize,
+    dt: f64,
+    (aw, peak, vdv): (f64, f64, f64),
+) -> Comfort {
     let crest_factor = if aw > 0.0 { peak / aw } else { 0.0 };
 
     let x3 = trace.get(Output::TyreDefl);
-    let dt = filter.dt();
     let window = i0.min(x3.len())..x3.len();
     let dynamic_tyre_load = if plant.tyre_damping == 0.0 || x3.len() < 2 {
         // No damping (the paper's tyre): the force is the spring's alone, and its loops are tight.

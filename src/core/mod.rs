@@ -9,6 +9,7 @@ pub mod digital;
 pub mod estimator;
 pub mod freq;
 pub mod hardware;
+pub(crate) mod lanes;
 pub mod locus;
 pub mod lqr;
 pub mod metrics;

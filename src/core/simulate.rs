@@ -87,7 +87,18 @@ impl Discrete {
     /// point); otherwise any entry below 1e-285 is set to zero (e.g. the velocities of a car settling
     /// on a step). Either changes the response by less than 1e-270 in absolute value, and only once it
     /// has decayed by some 270 orders of magnitude.
+    ///
+    /// On x86-64 with AVX2, orders 5 to 9 take the same loop in lanes of four rows
+    /// ([`crate::core::lanes`]), with the same bits.
     pub fn run(&self, zr: &[f64]) -> Trace {
+        if let Some((trace, _)) = crate::core::lanes::run(self, None, zr, 0) {
+            return trace;
+        }
+        self.run_scalar(zr)
+    }
+
+    /// [`Discrete::run`] without the lanes.
+    pub(crate) fn run_scalar(&self, zr: &[f64]) -> Trace {
         match self.n {
             5 => self.run_fixed::<5>(zr),
             6 => self.run_fixed::<6>(zr),
@@ -209,7 +220,7 @@ impl Discrete {
 /// Below this magnitude in every entry, over a road flat at zero, the car is at rest (see `Discrete::run`).
 /// Far below any physical value (the response is centimetres), and large enough that its products with
 /// the coefficients of Φ and C (the smallest are about 1e-18) are normal numbers.
-const REST_BELOW: f64 = 1e-280;
+pub(crate) const REST_BELOW: f64 = 1e-280;
 
 /// Whether the state `x` (without the road state) is at rest over a step from road sample `z0` to `z1`.
 #[inline(always)]
@@ -220,7 +231,7 @@ fn at_rest(x: &[f64], z0: f64, z1: f64) -> bool {
 /// Below this magnitude one state entry is set to zero (see `Discrete::run`): 1e5 below [`REST_BELOW`],
 /// so that it does not act on a state decaying to rest as a whole, whose entries stay within a few orders
 /// of magnitude of each other.
-const TINY: f64 = 1e-285;
+pub(crate) const TINY: f64 = 1e-285;
 
 /// Sets the state to zero at rest, and otherwise any entry below [`TINY`] (see `Discrete::run`).
 #[inline(always)]

@@ -1,0 +1,87 @@
+//! The per-step cost of each stage of one whole analysis (BENCHMARKS.md, "Per step"), in process and
+//! warm, so that first-touch page faults are not counted: `cargo build --release --example stage_cost
+//! && target/release/examples/stage_cost 60 20` (the paper's case over 60 s, best of 20 rounds).
+//! Prints ns per sample and suspension for the simulation alone, the comfort figures alone, the step
+//! figures of the five outputs, and the whole `Analysis::run` (which fuses the first two where it can).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use sprung::core::analysis::Analysis;
+use sprung::core::comfort::{self, WkFilter};
+use sprung::core::metrics::step_metrics;
+use sprung::core::simulate::Discrete;
+use sprung::core::{closed_loop, lqr, road, Output, Suspension};
+use sprung::Scenario;
+
+fn best(rounds: usize, mut f: impl FnMut()) -> f64 {
+    (0..rounds)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let duration: f64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(5.0);
+    let rounds: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(20);
+    let s = Scenario {
+        duration,
+        ..Scenario::default()
+    };
+    let design = lqr::design(&s.vehicle, &s.lqr).expect("the paper's design");
+    let zr = road::samples(&s);
+    let t: Vec<f64> = (0..zr.len()).map(|k| road::sample_time(k, s.dt)).collect();
+    let wk = WkFilter::new(s.dt).expect("dt");
+    let loops: Vec<Discrete> = Suspension::ALL
+        .iter()
+        .map(|w| Discrete::new(&closed_loop::build(&s, *w, &design.k), s.dt).expect("loop"))
+        .collect();
+    let traces: Vec<_> = loops.iter().map(|d| d.run(&zr)).collect();
+    let per = |secs: f64| secs * 1e9 / (3 * zr.len()) as f64;
+    let sim = best(rounds, || {
+        for d in &loops {
+            black_box(d.run(black_box(&zr)));
+        }
+    });
+    if std::env::var_os("STAGE_EACH").is_some() {
+        for d in &loops {
+            let one = best(rounds, || {
+                black_box(d.run(black_box(&zr)));
+            });
+            println!(
+                "order {}: {:.1} ns per sample",
+                d.n,
+                one * 1e9 / zr.len() as f64
+            );
+        }
+    }
+    let plant = s.plant_vehicle();
+    let comfort = best(rounds, || {
+        for tr in &traces {
+            black_box(comfort::assess(&t, tr, &plant, s.road.start, &wk));
+        }
+    });
+    let figures = best(rounds, || {
+        for tr in &traces {
+            for o in Output::ALL {
+                black_box(step_metrics(&t, tr.get(o), s.road.start, s.settling_band));
+            }
+        }
+    });
+    let whole = best(rounds, || {
+        black_box(Analysis::run(black_box(&s)).expect("analysis"));
+    });
+    println!(
+        "{} samples: simulate {:.1}, comfort {:.1}, step figures (5 outputs) {:.1}, whole analysis {:.1} ns per sample and suspension ({:.3} ms)",
+        zr.len(),
+        per(sim),
+        per(comfort),
+        per(figures),
+        per(whole),
+        whole * 1e3
+    );
+}
