@@ -253,7 +253,7 @@ impl Engine {
                 let t: Arc<[f64]> = (0..=s.steps())
                     .map(|k| road::sample_time(k, s.dt))
                     .collect();
-                (t, road::samples(s).into())
+                (t, road::shared_samples(s))
             }
         };
 

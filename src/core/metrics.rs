@@ -49,37 +49,21 @@ pub fn step_metrics(t: &[f64], y: &[f64], t0: f64, band: f64) -> StepMetrics {
     let i0 = index_before(t, t0);
     let y0 = y[i0];
     let yf = y[y.len() - 1];
-    let mut i_peak = i0;
-    let mut max_dev = 0.0;
-    for (k, &v) in y.iter().enumerate().skip(i0) {
-        let d = (v - y0).abs();
-        if d > max_dev {
-            max_dev = d;
-            i_peak = k;
-        }
-    }
+    let tail = &y[i0..];
+    let max_dev = largest_deviation(tail, y0);
     if max_dev.is_nan() || max_dev <= 0.0 || !max_dev.is_finite() {
         return StepMetrics { peak: y0, ..none };
     }
+    // The first sample at the largest deviation (one is: `max_dev` is one of the deviations).
+    let i_peak = i0 + first(tail, |v| (v - y0).abs() == max_dev).unwrap_or(0);
     let step_like = (yf - y0).abs() >= 0.1 * max_dev;
     let (reference, scale) = if step_like {
         (yf, (yf - y0).abs())
     } else {
         (y0, max_dev)
     };
-    let rise_time = y
-        .iter()
-        .enumerate()
-        .skip(i0)
-        .find(|(_, &v)| (v - y0).abs() >= 0.9 * scale)
-        .map(|(k, _)| t[k]);
-    let last_out = y
-        .iter()
-        .enumerate()
-        .skip(i0)
-        .rev()
-        .find(|(_, &v)| (v - reference).abs() > band * scale)
-        .map(|(k, _)| k);
+    let rise_time = first(tail, |v| (v - y0).abs() >= 0.9 * scale).map(|k| t[i0 + k]);
+    let last_out = last(tail, |v| (v - reference).abs() > band * scale).map(|k| i0 + k);
     let settling_time = match last_out {
         Some(k) if k + 1 < y.len() => Some(t[k + 1]),
         Some(_) => None,
@@ -92,6 +76,75 @@ pub fn step_metrics(t: &[f64], y: &[f64], t0: f64, band: f64) -> StepMetrics {
         settling_time,
         step_like,
     }
+}
+
+/// Lanes of the scans below: four independent comparisons a step, which the compiler can vectorise.
+/// The wasm build, whose size is budgeted, scans one element at a time (the same results).
+const LANES: usize = 4;
+const IN_LANES: bool = cfg!(not(target_arch = "wasm32"));
+
+/// The largest |v − y0| over `y`, at least 0; a NaN deviation never counts (as a running maximum
+/// from 0 with a strict comparison). Four running maxima, one per lane: the maximum of exact values
+/// does not depend on the order they are taken in.
+fn largest_deviation(y: &[f64], y0: f64) -> f64 {
+    if !IN_LANES {
+        return y.iter().fold(0.0, |m, v| {
+            let d = (v - y0).abs();
+            if d > m {
+                d
+            } else {
+                m
+            }
+        });
+    }
+    let mut lanes = [0.0f64; LANES];
+    let mut chunks = y.chunks_exact(LANES);
+    for c in &mut chunks {
+        for (m, v) in lanes.iter_mut().zip(c) {
+            let d = (v - y0).abs();
+            *m = if d > *m { d } else { *m };
+        }
+    }
+    for v in chunks.remainder() {
+        let d = (v - y0).abs();
+        lanes[0] = if d > lanes[0] { d } else { lanes[0] };
+    }
+    lanes.iter().fold(0.0, |m, &d| if d > m { d } else { m })
+}
+
+/// The index of the first element of `y` for which `hit` holds: a block of four is tested as a
+/// whole, and the first block with a hit is searched in order.
+fn first(y: &[f64], hit: impl Fn(f64) -> bool) -> Option<usize> {
+    if !IN_LANES {
+        return y.iter().position(|v| hit(*v));
+    }
+    let mut chunks = y.chunks_exact(LANES);
+    for (b, c) in (&mut chunks).enumerate() {
+        if c.iter().fold(false, |any, v| any | hit(*v)) {
+            return c.iter().position(|v| hit(*v)).map(|l| b * LANES + l);
+        }
+    }
+    let done = y.len() - chunks.remainder().len();
+    chunks
+        .remainder()
+        .iter()
+        .position(|v| hit(*v))
+        .map(|l| done + l)
+}
+
+/// The index of the last element of `y` for which `hit` holds (as [`first`], from the end).
+fn last(y: &[f64], hit: impl Fn(f64) -> bool) -> Option<usize> {
+    if !IN_LANES {
+        return y.iter().rposition(|v| hit(*v));
+    }
+    let mut chunks = y.rchunks_exact(LANES);
+    for (b, c) in (&mut chunks).enumerate() {
+        if c.iter().fold(false, |any, v| any | hit(*v)) {
+            let start = y.len() - (b + 1) * LANES;
+            return c.iter().rposition(|v| hit(*v)).map(|l| start + l);
+        }
+    }
+    chunks.remainder().iter().rposition(|v| hit(*v))
 }
 
 /// Whole-window figures of one suspension.
@@ -156,6 +209,113 @@ pub fn best_eligible_index<I: IntoIterator<Item = Option<f64>>>(
 #[cfg(test)]
 mod tests {
     use super::best_index;
+
+    /// `step_metrics` as it was before the scans in lanes, kept verbatim as the reference.
+    fn original(t: &[f64], y: &[f64], t0: f64, band: f64) -> super::StepMetrics {
+        use super::{index_before, StepMetrics};
+        let none = StepMetrics {
+            peak: 0.0,
+            peak_time: None,
+            rise_time: None,
+            settling_time: None,
+            step_like: false,
+        };
+        if y.is_empty() || t.len() != y.len() {
+            return none;
+        }
+        let i0 = index_before(t, t0);
+        let y0 = y[i0];
+        let yf = y[y.len() - 1];
+        let mut i_peak = i0;
+        let mut max_dev = 0.0;
+        for (k, &v) in y.iter().enumerate().skip(i0) {
+            let d = (v - y0).abs();
+            if d > max_dev {
+                max_dev = d;
+                i_peak = k;
+            }
+        }
+        if max_dev.is_nan() || max_dev <= 0.0 || !max_dev.is_finite() {
+            return StepMetrics { peak: y0, ..none };
+        }
+        let step_like = (yf - y0).abs() >= 0.1 * max_dev;
+        let (reference, scale) = if step_like {
+            (yf, (yf - y0).abs())
+        } else {
+            (y0, max_dev)
+        };
+        let rise_time = y
+            .iter()
+            .enumerate()
+            .skip(i0)
+            .find(|(_, &v)| (v - y0).abs() >= 0.9 * scale)
+            .map(|(k, _)| t[k]);
+        let last_out = y
+            .iter()
+            .enumerate()
+            .skip(i0)
+            .rev()
+            .find(|(_, &v)| (v - reference).abs() > band * scale)
+            .map(|(k, _)| k);
+        let settling_time = match last_out {
+            Some(k) if k + 1 < y.len() => Some(t[k + 1]),
+            Some(_) => None,
+            None => Some(t[i0]),
+        };
+        StepMetrics {
+            peak: y[i_peak],
+            peak_time: Some(t[i_peak]),
+            rise_time,
+            settling_time,
+            step_like,
+        }
+    }
+
+    #[test]
+    fn the_scans_in_lanes_give_the_figures_of_the_sequential_scans() {
+        use crate::numeric::rng::Rng;
+        let mut rng = Rng::new(7);
+        let mut checked = 0;
+        for len in [1, 2, 3, 4, 5, 7, 8, 9, 31, 64, 257, 1001] {
+            let t: Vec<f64> = (0..len).map(|k| k as f64 * 1e-3).collect();
+            for case in 0..40 {
+                let y: Vec<f64> = (0..len)
+                    .map(|k| {
+                        let u = rng.uniform_open0();
+                        match case % 8 {
+                            // Ties: a few levels only, so that the largest deviation repeats.
+                            0 => (u * 4.0).floor() - 1.0,
+                            1 if k % 5 == 3 => f64::NAN,
+                            2 if k == len / 2 => f64::INFINITY,
+                            3 => 0.0,
+                            4 => {
+                                if k as f64 > len as f64 * 0.3 {
+                                    1.0
+                                } else {
+                                    -0.0
+                                }
+                            }
+                            5 => (k as f64 * 0.05).sin() * (-(k as f64) * 0.01).exp(),
+                            _ => u - 0.5,
+                        }
+                    })
+                    .collect();
+                for t0 in [0.0, 0.0105, t[len - 1], 5.0] {
+                    for band in [0.0, 0.02, 0.5] {
+                        let got = super::step_metrics(&t, &y, t0, band);
+                        let want = original(&t, &y, t0, band);
+                        assert_eq!(
+                            format!("{got:?}"),
+                            format!("{want:?}"),
+                            "len {len}, case {case}, t0 {t0}, band {band}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 5000);
+    }
 
     #[test]
     fn the_best_is_the_smallest_finite_value_and_the_first_of_ties() {

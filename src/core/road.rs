@@ -193,9 +193,7 @@ pub fn samples(s: &Scenario) -> Vec<f64> {
     let n = s.steps() + 1;
     let mut zr: Vec<f64> = match s.road.kind {
         RoadKind::Iso8608 => iso8608_samples(&s.road, s.dt, n),
-        _ => (0..n)
-            .map(|k| profile(&s.road, sample_time(k, s.dt)))
-            .collect(),
+        _ => profile_samples(s).collect(),
     };
     if let Some(noise) = &s.noise {
         for (z, w) in zr.iter_mut().zip(noise_samples(noise, s.dt, n)) {
@@ -203,4 +201,51 @@ pub fn samples(s: &Scenario) -> Vec<f64> {
         }
     }
     zr
+}
+
+/// The samples of a bump or step profile, one per time sample.
+fn profile_samples(s: &Scenario) -> impl Iterator<Item = f64> + '_ {
+    (0..s.steps() + 1).map(|k| profile(&s.road, sample_time(k, s.dt)))
+}
+
+/// [`samples`] in one shared allocation: a bump or step without noise is written straight into it,
+/// not copied (a copy of a long run's samples costs as much as computing them, in first-touch page
+/// faults). The wasm build, whose size is budgeted and whose memory is reused, copies.
+pub fn shared_samples(s: &Scenario) -> std::sync::Arc<[f64]> {
+    match (s.road.kind, &s.noise) {
+        (RoadKind::Bump | RoadKind::Step, None) if cfg!(not(target_arch = "wasm32")) => {
+            profile_samples(s).collect()
+        }
+        _ => samples(s).into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::scenario::Noise;
+
+    #[test]
+    fn the_shared_samples_are_the_samples() {
+        for kind in [RoadKind::Bump, RoadKind::Step, RoadKind::Iso8608] {
+            for noise in [
+                None,
+                Some(Noise {
+                    power: 1e-6,
+                    sample_time: 0.01,
+                    seed: 3,
+                }),
+            ] {
+                let mut s = Scenario {
+                    noise,
+                    ..Scenario::default()
+                };
+                s.road.kind = kind;
+                let want: Vec<u64> = samples(&s).iter().map(|z| z.to_bits()).collect();
+                let got: Vec<u64> = shared_samples(&s).iter().map(|z| z.to_bits()).collect();
+                assert_eq!(got, want, "{kind:?}, noise {noise:?}");
+                assert_eq!(got.len(), s.steps() + 1);
+            }
+        }
+    }
 }
