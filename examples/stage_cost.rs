@@ -1,8 +1,11 @@
-//! The per-step cost of each stage of one whole analysis (BENCHMARKS.md, "Per step"), in process and
-//! warm, so that first-touch page faults are not counted: `cargo build --release --example stage_cost
-//! && target/release/examples/stage_cost 60 20` (the paper's case over 60 s, best of 20 rounds).
-//! Prints ns per sample and suspension for the simulation alone, the comfort figures alone, the step
-//! figures of the five outputs, and the whole `Analysis::run` (which fuses the first two where it can).
+//! The per-step cost of each stage of one whole analysis (BENCHMARKS.md, "Fifth pass"), in process:
+//! `cargo build --release --example stage_cost && target/release/examples/stage_cost 60 20` (the
+//! paper's case over 60 s, best of 20 rounds). Prints ns per sample and suspension for the simulation
+//! alone, the comfort figures alone, the step figures of the five outputs, and the whole
+//! `Analysis::run` (which fuses the first two where it can); `STAGE_EACH=1` adds each loop alone.
+//! glibc gives freed memory back to the kernel, so that each round faults its pages in again (about
+//! 2.5 µs a page on this guest); to leave that out, run with
+//! `GLIBC_TUNABLES=glibc.malloc.trim_threshold=1000000000:glibc.malloc.mmap_threshold=1000000000`.
 
 use std::hint::black_box;
 use std::time::Instant;

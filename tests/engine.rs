@@ -10,7 +10,8 @@ fn warmed() -> Engine {
     e
 }
 
-/// Updates `e` to `s` and checks the result against a fresh run.
+/// Updates `e` to `s` and checks the result against a fresh run, and its comfort figures (which the
+/// simulation's pass computes on the way, natively) against those of its traces.
 fn update(e: &mut Engine, s: &Scenario) -> Recomputed {
     let cached = e.update(s).unwrap().clone();
     assert_eq!(
@@ -18,6 +19,17 @@ fn update(e: &mut Engine, s: &Scenario) -> Recomputed {
         Analysis::run(s).unwrap(),
         "cache differs from a fresh run"
     );
+    let wk = sprung::core::comfort::WkFilter::new(s.dt).unwrap();
+    for r in &cached.suspensions {
+        let want = sprung::core::comfort::assess(
+            &cached.t,
+            &r.trace,
+            &s.plant_vehicle(),
+            s.road.start,
+            &wk,
+        );
+        assert_eq!(format!("{:?}", r.comfort), format!("{want:?}"));
+    }
     e.recomputed
 }
 

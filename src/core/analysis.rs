@@ -73,7 +73,7 @@ impl Analysis {
     }
 
     /// [`Analysis::run`] without the traces: every figure the same, every suspension's trace empty
-    /// (what `sprung metrics` prints). With the native pass (`core::lanes`) the suspensions are taken one
+    /// (what `sprung metrics` prints). On x86-64 (the build of `core::lanes`) the suspensions are taken one
     /// after another, each simulated into the buffers of the one before, so that a one-off run
     /// touches a third of the memory (first-touch page faults are a third of a short run's time).
     pub fn figures(s: &Scenario) -> Result<Analysis> {

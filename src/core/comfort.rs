@@ -545,13 +545,18 @@ pub(crate) fn assess_with(
     filter: &WkFilter,
     moments: Option<Moments>,
 ) -> Comfort {
-    let known = moments
-        .filter(|m| m.count > 0 && m.s2.is_finite() && m.s4.is_finite() && m.peak.is_finite());
+    let i0 = index_before(t, start);
+    // Moments of exactly the samples from i0 on, all finite.
+    let samples = trace.get(Output::BodyAccel).len().saturating_sub(i0);
+    let known = moments.filter(|m| {
+        m.count > 0
+            && m.count == samples
+            && m.s2.is_finite()
+            && m.s4.is_finite()
+            && m.peak.is_finite()
+    });
     match known {
-        Some(m) => {
-            let i0 = index_before(t, start);
-            figures_of(trace, plant, i0, filter.dt(), m.figures(filter.dt()))
-        }
+        Some(m) => figures_of(trace, plant, i0, filter.dt(), m.figures(filter.dt())),
         None => assess(t, trace, plant, start, filter),
     }
 }

@@ -4,9 +4,9 @@
 //! [`Discrete::run`] and [`WkFilter::each`] sum each row term after term, in a fixed order. Here the
 //! rows are held in lanes of four, column by column: term j of four rows is one vector multiply and
 //! one vector add, in the same order as the scalar loops. A multiply and an add are never fused, so the
-//! results have the same bits (the tests compare every bit). The Wk filter rides in the same pass, one
-//! step behind the body acceleration it weights, so that its dependency chain overlaps the
-//! simulation's, and the weighted signal is never stored.
+//! results have the same bits (the tests compare every bit). The Wk filter rides in the same pass: its
+//! step from sample k − 1 to k is taken as soon as the body acceleration at k is out, so that its
+//! dependency chain overlaps the simulation's, and the weighted signal is never stored.
 //!
 //! Only with AVX2 (detected at run time), for the orders that [`Discrete::run`] specialises (5 to 9) and
 //! for the filter of [`crate::core::comfort::wk_state_space`]; anything else, and the wasm build, takes
@@ -38,7 +38,7 @@ impl JobState {
         }
     }
 
-    /// Whether this is a run without traces (never without the pass).
+    /// Whether this is a run without traces (never in a build without the pass, the wasm's).
     #[inline(always)]
     pub(crate) fn lean(&self) -> bool {
         #[cfg(target_arch = "x86_64")]
@@ -401,7 +401,10 @@ mod avx {
         WK.then_some(moments)
     }
 
-    fn go<const N: usize, const G: usize>(
+    /// The pass for order `N` in `G` lane groups, if `d` and `wk` fit it.
+    ///
+    /// Safety: the CPU must have AVX2.
+    unsafe fn go<const N: usize, const G: usize>(
         d: &Discrete,
         wk: Option<&WkFilter>,
         zr: &[f64],
@@ -414,7 +417,7 @@ mod avx {
             None => None,
         };
         let out = &mut trace.signals;
-        // SAFETY: `run` calls this only when the CPU has AVX2, the one feature `pass` enables.
+        // SAFETY: the caller guarantees AVX2, the one feature `pass` enables.
         Some(unsafe {
             match &lanes {
                 Some(f) => pass::<N, G, true>(&sim, Some(f), zr, from, out),
@@ -433,13 +436,16 @@ mod avx {
         if !std::arch::is_x86_feature_detected!("avx2") {
             return None;
         }
-        match d.n {
-            5 => go::<5, 3>(d, wk, zr, from, trace),
-            6 => go::<6, 3>(d, wk, zr, from, trace),
-            7 => go::<7, 3>(d, wk, zr, from, trace),
-            8 => go::<8, 3>(d, wk, zr, from, trace),
-            9 => go::<9, 4>(d, wk, zr, from, trace),
-            _ => None,
+        // SAFETY: AVX2 was detected above.
+        unsafe {
+            match d.n {
+                5 => go::<5, 3>(d, wk, zr, from, trace),
+                6 => go::<6, 3>(d, wk, zr, from, trace),
+                7 => go::<7, 3>(d, wk, zr, from, trace),
+                8 => go::<8, 3>(d, wk, zr, from, trace),
+                9 => go::<9, 4>(d, wk, zr, from, trace),
+                _ => None,
+            }
         }
     }
 }
@@ -572,6 +578,57 @@ mod tests {
             check(&d, &wk, &huge, &format!("huge, order {}", d.n));
             check(&d, &wk, &[], &format!("empty, order {}", d.n));
             check(&d, &wk, &[0.3], &format!("one sample, order {}", d.n));
+        }
+    }
+
+    #[test]
+    fn any_body_acceleration_gives_the_comfort_figures_of_the_trace() {
+        use crate::core::comfort::{assess, assess_with};
+        use crate::core::scenario::Vehicle;
+        // An order-5 loop whose body acceleration is the road itself, so that the filter sees any
+        // input: huge values, ±∞, NaN, a tail of zeros.
+        let mut c = vec![0.0; 25];
+        c[Output::BodyAccel.index() * 5 + 4] = 1.0;
+        c[Output::Travel.index() * 5 + 4] = 0.5;
+        let mut phi = vec![0.0; 25];
+        for i in 0..5 {
+            phi[i * 5 + i] = 0.9;
+        }
+        let dt = 1e-3;
+        let d = Discrete {
+            n: 5,
+            phi,
+            gamma: vec![0.0; 5],
+            c,
+            dt,
+        };
+        let wk = WkFilter::new(dt).expect("dt");
+        let plant = Vehicle::default();
+        let mut rng = crate::numeric::rng::Rng::new(11);
+        for case in 0..60 {
+            let len = [1, 2, 5, 40, 333][case % 5];
+            let zr: Vec<f64> = (0..len)
+                .map(|k| {
+                    let u = rng.uniform_open0() - 0.5;
+                    match (case / 5) % 6 {
+                        0 => u,
+                        1 => u * 1e300,
+                        2 if k == len / 2 => f64::INFINITY,
+                        3 if k % 7 == 2 => f64::NAN,
+                        4 if k > len / 3 => 0.0,
+                        5 => u * f64::MAX,
+                        _ => u,
+                    }
+                })
+                .collect();
+            let t: Vec<f64> = (0..len).map(|k| k as f64 * dt).collect();
+            for start in [0.0, 0.0105, 1.0] {
+                let from = crate::core::metrics::index_before(&t, start);
+                let (trace, moments) = run(&d, Some(&wk), &zr, from).expect("the pass applies");
+                let got = assess_with(&t, &trace, &plant, start, &wk, moments);
+                let want = assess(&t, &d.run_scalar(&zr), &plant, start, &wk);
+                assert_eq!(format!("{got:?}"), format!("{want:?}"), "case {case}");
+            }
         }
     }
 

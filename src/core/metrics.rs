@@ -285,9 +285,21 @@ mod tests {
                         match case % 8 {
                             // Ties: a few levels only, so that the largest deviation repeats.
                             0 => (u * 4.0).floor() - 1.0,
+                            // NaN at y0 (t0 = 0.0105 is sample 10) with a long tail after it.
+                            1 if case % 16 == 9 && k <= 11 => f64::NAN,
                             1 if k % 5 == 3 => f64::NAN,
                             2 if k == len / 2 => f64::INFINITY,
                             3 => 0.0,
+                            // Deviations that overflow to ∞, −∞ itself, subnormal deviations.
+                            6 if case % 16 == 6 => {
+                                if k % 2 == 0 {
+                                    f64::MAX
+                                } else {
+                                    -f64::MAX
+                                }
+                            }
+                            6 if case % 16 == 14 && k == len / 3 => f64::NEG_INFINITY,
+                            7 if case % 16 == 7 => u * 1e-310,
                             4 => {
                                 if k as f64 > len as f64 * 0.3 {
                                     1.0
