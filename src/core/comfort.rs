@@ -34,7 +34,7 @@
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::Serialize;
 
-use crate::core::metrics::index_before;
+use crate::core::metrics::{index_before, max_abs};
 use crate::core::scenario::Vehicle;
 use crate::core::simulate::Trace;
 use crate::core::Output;
@@ -592,10 +592,7 @@ fn figures_of(
         };
         tyre_load(window, force, plant)
     };
-    let working_space = trace
-        .get(Output::Travel)
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let working_space = max_abs(trace.get(Output::Travel));
     Comfort {
         weighted_rms_accel: aw,
         label: ComfortLabel::from_aw(aw),

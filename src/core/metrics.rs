@@ -160,8 +160,9 @@ pub struct Extremes {
     pub max_force: f64,
 }
 
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+/// The largest |x| over `v`, at least 0; a NaN never counts (as `f64::max` from 0).
+pub(crate) fn max_abs(v: &[f64]) -> f64 {
+    largest_deviation(v, 0.0)
 }
 
 /// The whole-window figures of a trace.
@@ -268,6 +269,22 @@ mod tests {
             rise_time,
             settling_time,
             step_like,
+        }
+    }
+
+    #[test]
+    fn the_largest_magnitude_is_that_of_a_running_max() {
+        let cases: [&[f64]; 6] = [
+            &[],
+            &[-0.0],
+            &[1.0, -3.0, f64::NAN, 2.0, -3.0],
+            &[f64::NAN, f64::NAN, f64::NAN, f64::NAN, f64::NAN],
+            &[0.5, f64::NEG_INFINITY, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0],
+            &[1e-310, -2e-310, 0.0, -0.0, 3e-310, 1e-320],
+        ];
+        for v in cases {
+            let want = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert_eq!(super::max_abs(v).to_bits(), want.to_bits(), "{v:?}");
         }
     }
 
