@@ -206,11 +206,14 @@ impl WkFilter {
     #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     pub(crate) fn cascade(&self) -> Option<(&[f64], &[f64], &[f64])> {
         let (ends, c_start) = self.pattern();
-        (self.n == 9 && ends[..] == CASCADE_ENDS && c_start == CASCADE_C_START).then_some((
-            &self.phi[..],
-            &self.gamma[..],
-            &self.c[..],
-        ))
+        self.is_cascade(&ends, c_start)
+            .then_some((&self.phi[..], &self.gamma[..], &self.c[..]))
+    }
+
+    /// Whether the pattern `ends`, `c_start` (see [`WkFilter::pattern`]) is the cascade's, the one
+    /// that [`WkFilter::each`] and [`crate::core::lanes`] fix at compile time.
+    fn is_cascade(&self, ends: &[usize], c_start: usize) -> bool {
+        self.n == 9 && ends == CASCADE_ENDS && c_start == CASCADE_C_START
     }
 
     /// The weighted signal of `u` (one value per sample, linear between), from rest.
@@ -233,7 +236,7 @@ impl WkFilter {
     /// bits.
     pub fn each(&self, u: &[f64], f: impl FnMut(usize, f64)) {
         let (ends, c_start) = self.pattern();
-        if self.n == 9 && ends[..8] == CASCADE_ENDS && c_start == CASCADE_C_START {
+        if self.is_cascade(&ends, c_start) {
             self.each_cascade(u, f);
         } else {
             self.each_dynamic(u, &ends, c_start, f);

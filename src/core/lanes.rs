@@ -198,9 +198,9 @@ mod avx {
     struct WkLanes {
         cols: [[[f64; L]; 2]; 9],
         gamma: [[f64; L]; 2],
-        c: [f64; 9],
-        /// The output row's coefficients of rows 4–7.
+        /// The output row's coefficients of rows 4–7 (rows 0–3 have none), and of the input state.
         c_hi: [f64; L],
+        c_input: f64,
         inv_dt: f64,
     }
 
@@ -210,8 +210,8 @@ mod avx {
             let mut lanes = WkLanes {
                 cols: [[[0.0; L]; 2]; 9],
                 gamma: [[0.0; L]; 2],
-                c: [0.0; 9],
                 c_hi: [0.0; L],
+                c_input: c[8],
                 inv_dt: 1.0 / wk.dt(),
             };
             for (j, col) in lanes.cols.iter_mut().enumerate() {
@@ -222,7 +222,6 @@ mod avx {
             for (r, g) in gamma[..8].iter().enumerate() {
                 lanes.gamma[r / L][r % L] = *g;
             }
-            lanes.c.copy_from_slice(c);
             lanes.c_hi.copy_from_slice(&c[4..8]);
             Some(lanes)
         }
@@ -283,7 +282,7 @@ mod avx {
             for l in 0..L {
                 y += get(terms, l);
             }
-            y + f.c[8] * self.input
+            y + f.c_input * self.input
         }
 
         /// One step from input `u0` to `u1`. Each row sums its terms from 0.0 over the columns in
@@ -455,22 +454,8 @@ mod tests {
     use super::*;
     use crate::core::comfort::weighted_moments;
     use crate::core::scenario::{Preset, RoadKind, Scenario};
-    use crate::core::{closed_loop, lqr, road, Output, Suspension};
-
-    fn discretes(s: &Scenario) -> Vec<Discrete> {
-        let k = lqr::design(&s.vehicle, &s.lqr).expect("design").k;
-        Suspension::ALL
-            .iter()
-            .map(|&w| Discrete::new(&closed_loop::build(s, w, &k), s.dt).expect("loop"))
-            .collect()
-    }
-
-    fn bits(t: &Trace) -> Vec<Vec<u64>> {
-        t.signals
-            .iter()
-            .map(|s| s.iter().map(|v| v.to_bits()).collect())
-            .collect()
-    }
+    use crate::core::simulate::tests::{bits, discretes};
+    use crate::core::{road, Output};
 
     fn avx2() -> bool {
         #[cfg(target_arch = "x86_64")]

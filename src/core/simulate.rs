@@ -248,7 +248,7 @@ fn flush(x: &mut [f64], at_rest: bool) {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::core::closed_loop;
     use crate::core::scenario::{Preset, RoadKind, Scenario};
@@ -288,7 +288,8 @@ mod tests {
         Trace { signals: out }
     }
 
-    fn discretes(s: &Scenario) -> Vec<Discrete> {
+    /// The three suspensions' loops of `s`, discretised at its dt (also for `lanes`' tests).
+    pub(crate) fn discretes(s: &Scenario) -> Vec<Discrete> {
         let k = lqr::design(&s.vehicle, &s.lqr).unwrap().k;
         Suspension::ALL
             .iter()
@@ -296,7 +297,8 @@ mod tests {
             .collect()
     }
 
-    fn bits(t: &Trace) -> Vec<Vec<u64>> {
+    /// Every bit of every signal of `t`.
+    pub(crate) fn bits(t: &Trace) -> Vec<Vec<u64>> {
         t.signals
             .iter()
             .map(|s| s.iter().map(|v| v.to_bits()).collect())
