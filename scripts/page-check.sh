@@ -12,7 +12,7 @@ fi
 grep -h "post-build" target/trunk-build.log >&2 || true
 # Budgets that are deterministic are enforced here, on every run: the release wasm is optimised by
 # wasm-opt (scripts/post-build.sh) and is at most 350 KB (350 000 bytes) gzipped (gzip -9).
-if ! grep -q "post-build: .* -O3 " target/trunk-build.log; then
+if ! grep -q "post-build: .* -Os " target/trunk-build.log; then
   echo "page-check: the release wasm was not optimised by wasm-opt (see target/trunk-build.log)" >&2
   exit 1
 fi

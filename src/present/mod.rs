@@ -20,6 +20,7 @@ pub mod hardware_export;
 pub mod hardware_figures;
 pub mod lessons;
 pub mod markup;
+pub mod markup_patch;
 pub mod permalink;
 pub mod pole_locus;
 pub mod report;

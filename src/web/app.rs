@@ -10,7 +10,7 @@ use web_sys::Element;
 use super::events::{self, Listener};
 use super::state::{request_frame, Drawing, Frame, MountOptions, PendingJob, State};
 use super::status::{self, UpdateTimes};
-use super::{dom, figures, share, sync, tune, views, warmup};
+use super::{canvas, dom, figures, share, sync, tune, views, warmup};
 use crate::core::analysis::Analysis;
 use crate::core::scenario::Scenario;
 use crate::error::FieldError;
@@ -284,6 +284,10 @@ fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: Option<bool>)
         return;
     };
     s.scenario = scenario;
+    if s.redraw {
+        // A resize, a new view or mode, or the first draw: the layout may have changed.
+        canvas::forget_sizes();
+    }
     s.redraw = false;
     let tr = dom::now_ms();
     share::remember(s);
@@ -291,11 +295,12 @@ fn complete_update(s: &mut State, t0: f64, engine_ms: f64, staged: Option<bool>)
     let remember_ms = t1 - tr;
     let first = s.updates == 0;
     if let Some(a) = s.engine.last() {
-        // The charts size their canvases to the layout, so they are drawn before the figures change
-        // the DOM (reading a size after a DOM change forces a layout, milliseconds per update). Only the
-        // first update fills the figures first: until then they are empty and the charts would be
-        // sized to a taller space than they get.
-        s.views.check_sizes |= first;
+        // The charts are drawn at the canvas sizes last read from the layout (reading one after the
+        // update changed the DOM would force a layout, milliseconds per update), and before the
+        // figures change the DOM. The next frame without an update reads the sizes again and redraws
+        // any chart whose size changed. Only the first update fills the figures first: until then
+        // they are empty and the charts would be sized to a taller space than they get.
+        s.views.check_sizes = true;
         if first {
             figures::render(&root, a, tuned_cost(&s.scenario, s.tuned.as_ref()));
         }

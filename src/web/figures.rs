@@ -1,7 +1,10 @@
 //! The figures: the table `#metrics`, the stability badges `#badges`, the comfort row `#comfort` and
 //! the random-road row `#random-road` and the cost panel `#cost-panel`.
 //! Their markup is built in [`crate::present::figures`]; this module only puts it into the page, and
-//! only where it changed: parsing the markup and building its nodes is most of their cost.
+//! only where it changed, down to the rows and spans that changed: parsing the markup and building
+//! its nodes is most of their cost.
+
+use std::cell::RefCell;
 
 use web_sys::Element;
 
@@ -10,11 +13,12 @@ use crate::core::analysis::Analysis;
 use crate::present::chart_ids::CanvasId;
 use crate::present::chart_key::Fingerprint;
 use crate::present::element_ids::ElementId;
+use crate::present::markup_patch::{self, Patch};
 use crate::present::{benchmarks, chart_summary, cost_panel, figures, hardware_figures};
 
 /// Fills the figures of `a`, with the tuned PID's cost `tuned` in the cost panel.
 pub fn render(root: &Element, a: &Analysis, tuned: Option<f64>) {
-    for (id, html) in [
+    let panels: [(ElementId, String); PANELS] = [
         (ElementId::Metrics, figures::metrics_table(a)),
         (ElementId::Badges, figures::badges(a)),
         (ElementId::Comfort, figures::comfort_row(a)),
@@ -22,9 +26,10 @@ pub fn render(root: &Element, a: &Analysis, tuned: Option<f64>) {
         (ElementId::Hardware, hardware_figures::hardware_row(a)),
         (ElementId::CostPanel, cost_panel::panel(a, tuned)),
         (ElementId::Benchmark, benchmarks::panel(a)),
-    ] {
+    ];
+    for (slot, (id, html)) in panels.into_iter().enumerate() {
         if let Some(e) = query(root, &id.selector()) {
-            set_html(&e, &html);
+            set_html(&e, slot, &html);
         }
     }
     // Each chart's text alternative, and the open lesson answers.
@@ -36,12 +41,74 @@ pub fn render(root: &Element, a: &Analysis, tuned: Option<f64>) {
     super::lessons::refresh(root, a);
 }
 
-/// Sets `e`'s content to `html` unless it holds that markup already (as set by this function: the key
-/// of its markup is kept in the element's `data-html-key`).
-fn set_html(e: &Element, html: &str) {
+thread_local! {
+    /// The key and the markup each figures element holds, as set by [`set_html`] (by its place in
+    /// [`render`]'s list).
+    static SHOWN: RefCell<[(String, String); PANELS]> =
+        const { RefCell::new([const { (String::new(), String::new()) }; PANELS]) };
+}
+
+/// How many figures elements [`render`] fills.
+const PANELS: usize = 7;
+
+/// How many levels of elements [`set_html`] compares: a panel's blocks and their children (the table's
+/// rows, a row of figures' spans).
+const DEPTH: usize = 2;
+
+/// Sets `e`'s content to `html`: nothing if it holds that markup already (its key is kept in the
+/// element's `data-html-key`), else only the elements that changed since this function last set it
+/// ([`markup_patch`]) if that is worth it, else all of it.
+fn set_html(e: &Element, slot: usize, html: &str) {
     let key = format!("{:016x}", Fingerprint::default().text(html).finish());
-    if e.get_attribute("data-html-key").as_deref() != Some(key.as_str()) {
-        e.set_inner_html(html);
-        let _ = e.set_attribute("data-html-key", &key);
+    let current = e.get_attribute("data-html-key");
+    if current.as_deref() == Some(key.as_str()) {
+        return;
     }
+    SHOWN.with(|shown| {
+        let mut shown = shown.borrow_mut();
+        let patched = shown
+            .get(slot)
+            .filter(|(k, _)| current.as_deref() == Some(k.as_str()))
+            .is_some_and(|(_, old)| {
+                let p = markup_patch::patches(old, html, DEPTH);
+                markup_patch::worth_patching(&p, html) && patch(e, &p)
+            });
+        if !patched {
+            e.set_inner_html(html);
+        }
+        if let Some(s) = shown.get_mut(slot) {
+            *s = (key.clone(), html.to_string());
+        }
+    });
+    let _ = e.set_attribute("data-html-key", &key);
+}
+
+/// Applies `patches` under `e`; false if a path leads nowhere (the caller then sets everything).
+fn patch(e: &Element, patches: &[Patch<'_>]) -> bool {
+    for p in patches {
+        let (path, html) = match p {
+            Patch::Inner(path, html) | Patch::Outer(path, html) => (path, *html),
+        };
+        let Some(target) = element_at(e, path) else {
+            return false;
+        };
+        match p {
+            Patch::Inner(..) => target.set_inner_html(html),
+            Patch::Outer(..) => target.set_outer_html(html),
+        }
+    }
+    true
+}
+
+/// The element at `path` (element-child indices) under `e`.
+fn element_at(e: &Element, path: &[usize]) -> Option<Element> {
+    let mut at = e.clone();
+    for &i in path {
+        let mut child = at.first_element_child()?;
+        for _ in 0..i {
+            child = child.next_element_sibling()?;
+        }
+        at = child;
+    }
+    Some(at)
 }

@@ -14,7 +14,7 @@ use web_sys::Element;
 
 use super::backend::PageBackend;
 use super::canvas::{
-    backing_size, canvas, context_2d, device_pixel_ratio, fit_canvas, needs_refit,
+    backing_size, canvas, context_2d, device_pixel_ratio, fit_canvas, forget_sizes, needs_refit,
 };
 use super::dom::{self, as_input, query};
 use super::locus::{self, LocusView};
@@ -122,7 +122,7 @@ impl Views {
             return false;
         };
         let dpr = device_pixel_ratio();
-        let (w, h) = backing_size(&c, dpr);
+        let (w, h) = backing_size(&c, id, dpr);
         let key = data.size(w, h, style(dpr).scale).finish();
         if self.keys[i] == key && c.width() == w && c.height() == h {
             return true;
@@ -157,6 +157,7 @@ pub fn show(root: &Element, views: &mut Views, v: View) {
         let _ = t.set_attribute("tabindex", if on { "0" } else { "-1" });
     }
     // Canvases that were hidden have no size yet: draw them now that they are laid out.
+    forget_sizes();
     for s in drawn_in(v) {
         views.drawn[*s as usize] = 0;
     }
@@ -255,7 +256,7 @@ where
     ) -> Result<ChartLayout, charts::ChartError>,
 {
     let c = canvas(root, id)?;
-    let dpr = fit_canvas(&c);
+    let dpr = fit_canvas(&c, id);
     let backend = PageBackend::new(c)?;
     let area = backend.into_drawing_area();
     let r = f(&area, &style(dpr));
@@ -458,11 +459,17 @@ pub fn tick(
     now_ms: f64,
     updated: bool,
 ) -> bool {
+    if !updated {
+        // A frame without an update reads the layout again: it may have changed without one (an error
+        // line shown above the charts), and the animation, the locus, the sweep and the map draw in
+        // such frames.
+        forget_sizes();
+    }
     if views.check_sizes && !updated {
         views.check_sizes = false;
         let dpr = device_pixel_ratio();
         for slot in drawn_in(views.view) {
-            if canvas(root, *slot).is_some_and(|c| needs_refit(&c, dpr)) {
+            if canvas(root, *slot).is_some_and(|c| needs_refit(&c, *slot, dpr)) {
                 views.drawn[*slot as usize] = 0;
             }
         }

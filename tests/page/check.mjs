@@ -154,7 +154,11 @@ for (const [w, h] of [[1280, 800], [1024, 768]]) {
   };
   // Every control's value, by name (a slider and its box share the name: both are listed).
   const controls = (page) => page.evaluate(() => [...document.querySelectorAll('.controls [name]')].map((e) => `${e.name}=${e.type === 'checkbox' ? e.checked : e.value}`));
-  const table = (page) => page.evaluate(() => document.querySelector('#metrics').innerHTML);
+  // The figures: the table and every panel filled with it. An update changes only the elements of
+  // these that changed, so comparing them after slider moves with a fresh page checks that patching.
+  const figuresMarkup = () => ['metrics', 'badges', 'comfort', 'random-road', 'hardware', 'cost-panel', 'benchmark']
+    .map((id) => document.getElementById(id)?.innerHTML ?? '').join('\n');
+  const table = (page) => page.evaluate(figuresMarkup);
   const updates = (page) => page.evaluate(() => Number(document.querySelector('#status').dataset.updates));
   // Moves a slider (input while dragging, change on release), or sets a box/select/checkbox.
   const set = (page, name, value, role = 'slider') => page.evaluate(([name, value, role]) => {
@@ -212,13 +216,13 @@ for (const [w, h] of [[1280, 800], [1024, 768]]) {
   if (table2 === table1) fail('share: the second change did not change the figures table');
   await A.page.goBack();
   await A.page.waitForFunction(() => document.querySelector('input[name="vehicle.sprung_mass"][data-role=number]').value === '312', null, { timeout: 10000 });
-  await A.page.waitForFunction((t) => document.querySelector('#metrics').innerHTML === t, table1, { timeout: 10000 }).catch(() => {});
+  await A.page.waitForFunction(`(${figuresMarkup})() === ${JSON.stringify(table1)}`, null, { timeout: 10000 }).catch(() => {});
   same('URL after back', await A.page.evaluate(() => location.href), href1);
   same('figures table after back', await table(A.page), table1);
   same('controls after back', await controls(A.page), controls1);
   await A.page.goForward();
   await A.page.waitForFunction(() => document.querySelector('input[name="vehicle.sprung_mass"][data-role=number]').value === '400', null, { timeout: 10000 });
-  await A.page.waitForFunction((t) => document.querySelector('#metrics').innerHTML === t, table2, { timeout: 10000 }).catch(() => {});
+  await A.page.waitForFunction(`(${figuresMarkup})() === ${JSON.stringify(table2)}`, null, { timeout: 10000 }).catch(() => {});
   same('figures table after forward', await table(A.page), table2);
   same('controls after forward', await controls(A.page), controls2);
 
@@ -229,6 +233,25 @@ for (const [w, h] of [[1280, 800], [1024, 768]]) {
   await ready(A.page);
   same('figures table restored from localStorage', await table(A.page), table2);
   same('controls restored from localStorage', await controls(A.page), controls2);
+
+  // A small move of the LQR's weight changes the LQR's rows only, so the figures are patched in place
+  // (markup_patch): a passive cell stays the same node, the LQR's cell is a new one, and every panel
+  // then reads as a freshly parsed page does.
+  const cell = (sus) => `#metrics td[data-suspension=${sus}][data-output=travel][data-metric=peak]`;
+  await A.page.evaluate(([p, l]) => { window.__cells = [document.querySelector(p), document.querySelector(l)]; }, [cell('passive'), cell('lqr')]);
+  const q0 = Number(await A.page.evaluate(() => document.querySelector('input[name="lqr.q.0"][data-role=slider]').value));
+  const hash0 = await A.page.evaluate(() => location.hash);
+  n0 = await updates(A.page);
+  await set(A.page, 'lqr.q.0', q0 + 0.01);
+  await settle(A.page, n0);
+  const kept = await A.page.evaluate(([p, l]) => [document.querySelector(p) === window.__cells[0], document.querySelector(l) === window.__cells[1]], [cell('passive'), cell('lqr')]);
+  if (!kept[0] || kept[1]) fail(`share: a small move of lqr.q.0 did not patch the table (passive cell kept: ${kept[0]}, LQR cell kept: ${kept[1]})`);
+  const patched = await table(A.page);
+  if (patched === table2) fail('share: the small move of lqr.q.0 did not change the figures');
+  await A.page.waitForFunction((h) => location.hash !== h, hash0, { timeout: 10000 });
+  await A.page.reload({ waitUntil: 'load' });
+  await ready(A.page);
+  same('patched figures against a freshly parsed page', await table(A.page), patched);
 
   // Export config → the native CLI reproduces every figure cell to 1e-9.
   const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'sprung-check-'));
@@ -295,7 +318,7 @@ for (const [w, h] of [[1280, 800], [1024, 768]]) {
   await A.context.close();
   fs.rmSync(tmp, { recursive: true, force: true });
   report.share = share;
-  console.log('share: permalink, fresh context, reload, back/forward, localStorage, export → CLI, import checked');
+  console.log('share: permalink, fresh context, reload, back/forward, localStorage, patched figures, export → CLI, import checked');
 }
 
 const quantile = (xs, q) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.floor(q * (s.length - 1) + 0.5))]; };

@@ -11,7 +11,7 @@
 // SKIP_SCRIPTED=1 runs only the clicks. `data-detail` of #status, if a build writes it, is summarised too.
 import fs from 'node:fs';
 import path from 'node:path';
-import { openPage, serve } from './serve.mjs';
+import { openPage, scriptedMoves, serve } from './serve.mjs';
 const args = process.argv.slice(2);
 const dist = path.resolve(args[0] || 'target/dist-release');
 const out = args[1];
@@ -31,20 +31,7 @@ const summarise = (samples) => {
 const report = { scripted: {}, input_events: {} };
 const groups = { vehicle: 'vehicle.sprung_mass', lqr: 'lqr.q.0', pid: 'pid.body.kp', road: 'road.height', simulation: 'settling_band' };
 for (const [g, name] of Object.entries(process.env.SKIP_SCRIPTED ? {} : groups)) {
-  const samples = await page.evaluate(async ([name, moves]) => {
-    const s = document.querySelector(`input[name="${name}"][data-role=slider]`);
-    const st = document.querySelector('#status');
-    const lo = Number(s.min), hi = Number(s.max);
-    const out = [];
-    for (let i = 0; i < moves; i++) {
-      const before = Number(st.dataset.updates);
-      s.value = String(lo + (hi - lo) * (0.25 + 0.5 * ((i * 37) % 100) / 100));
-      s.dispatchEvent(new Event('input', { bubbles: true }));
-      for (let k = 0; k < 20 && Number(st.dataset.updates) === before; k++) await new Promise((r) => requestAnimationFrame(r));
-      out.push({ c: Number(st.dataset.computeMs), d: Number(st.dataset.drawMs), detail: st.dataset.detail });
-    }
-    return out;
-  }, [name, moves]);
+  const samples = await scriptedMoves(page, name, moves);
   report.scripted[g] = summarise(samples);
 }
 // The issue's method: real input events (mouse clicks on the slider), 40 per slider, 30–70 % of the range.

@@ -1,9 +1,10 @@
 // The built page served over HTTP from a sub-path, as on a static host (GitHub Pages, a department
-// server): one server for every page script (check.mjs, axe.mjs, input-events.mjs, tune-frames.mjs).
+// server): one server for every page script (check.mjs, axe.mjs, input-events.mjs, tune-frames.mjs,
+// profile.mjs).
 //
 //   const { server, base } = await serve(dist);   // base: http://127.0.0.1:PORT/sprung/
 //
-// and, for the hand-run measurements (input-events.mjs, tune-frames.mjs), one headless page at
+// and, for the hand-run measurements (input-events.mjs, tune-frames.mjs, profile.mjs), one headless page at
 // 1280×800 with its console errors collected:
 //
 //   const { browser, page, errors } = await openPage();
@@ -40,4 +41,25 @@ export async function openPage() {
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   return { browser, page, errors };
+}
+
+// `moves` scripted moves of one slider, as `check.mjs --measure` makes them: each sets the slider's
+// value (25–75 % of its track, in a fixed scattered order) and dispatches an `input` event from the
+// page's own script, then waits for the update it causes. Returns per move { c, d, detail }: compute
+// and draw (ms) and `data-detail` of #status.
+export function scriptedMoves(page, name, moves) {
+  return page.evaluate(async ([name, moves]) => {
+    const s = document.querySelector(`input[name="${name}"][data-role=slider]`);
+    const st = document.querySelector('#status');
+    const lo = Number(s.min), hi = Number(s.max);
+    const out = [];
+    for (let i = 0; i < moves; i++) {
+      const before = Number(st.dataset.updates);
+      s.value = String(lo + (hi - lo) * (0.25 + 0.5 * ((i * 37) % 100) / 100));
+      s.dispatchEvent(new Event('input', { bubbles: true }));
+      for (let k = 0; k < 20 && Number(st.dataset.updates) === before; k++) await new Promise((r) => requestAnimationFrame(r));
+      out.push({ c: Number(st.dataset.computeMs), d: Number(st.dataset.drawMs), detail: st.dataset.detail });
+    }
+    return out;
+  }, [name, moves]);
 }

@@ -20,7 +20,7 @@
 //!
 //! One job per file: `style` colours and looks, `error` the error type, `axis` the data ↔
 //! pixel mapping and the plotters coordinate, `ticks` tick lists and labels, `range` hulls and padding,
-//! `decimate` the per-column envelope, `frame` the shared frame and series helpers, `legend` the legend and
+//! `decimate` the per-column envelope, `pixel_path` a polyline's needless vertices, `frame` the shared frame and series helpers, `legend` the legend and
 //! its placement, then one file per chart (`time`, `poles`, `lines`, `quarter_car`, `tradeoff`) and
 //! `svg`.
 
@@ -31,6 +31,7 @@ mod frame;
 mod hardware_shading;
 mod legend;
 mod lines;
+mod pixel_path;
 mod poles;
 mod quarter_car;
 mod range;
@@ -44,6 +45,7 @@ pub use axis::{Axis, ChartLayout, Scale};
 pub use decimate::{decimate, PASS_THROUGH_PER_COLUMN};
 pub use error::ChartError;
 pub use lines::{draw_lines, LineChart, Series};
+pub use pixel_path::simplify_into;
 pub use poles::{draw_pole_zero, draw_pole_zero_with, LocusOverlay, PzView, SYMLOG_S0};
 pub use quarter_car::{draw_quarter_car, CarFrame};
 pub use style::{colour, Style, COLOURS, COLOUR_HEX, RHP_ALPHA, RHP_COLOUR, ROAD_COLOUR, ROAD_HEX};

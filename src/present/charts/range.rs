@@ -15,6 +15,20 @@ pub(super) fn hull(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> 
         })
 }
 
+/// [`hull`] of a slice, in a plain loop (a chart's samples: thousands per series).
+pub(super) fn hull_of(values: &[f64]) -> Option<(f64, f64)> {
+    let mut acc: Option<(f64, f64)> = None;
+    for &v in values {
+        if v.is_finite() {
+            acc = Some(match acc {
+                None => (v, v),
+                Some((a, b)) => (a.min(v), b.max(v)),
+            });
+        }
+    }
+    acc
+}
+
 pub(super) fn join(a: Option<(f64, f64)>, b: Option<(f64, f64)>) -> Option<(f64, f64)> {
     match (a, b) {
         (Some(a), Some(b)) => Some((a.0.min(b.0), a.1.max(b.1))),
