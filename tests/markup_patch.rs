@@ -30,11 +30,7 @@ fn check(old: &str, new: &str, depth: usize) -> usize {
     if old == new {
         assert!(p.is_empty());
     }
-    p.iter()
-        .map(|p| match p {
-            Patch::Inner(_, h) | Patch::Outer(_, h) => h.len(),
-        })
-        .sum()
+    p.iter().map(|p| p.parts().1.len()).sum()
 }
 
 #[test]

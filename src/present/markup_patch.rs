@@ -20,6 +20,16 @@ pub enum Patch<'a> {
     Outer(Vec<usize>, &'a str),
 }
 
+impl<'a> Patch<'a> {
+    /// The path, the new markup, and whether it replaces the element itself (`Outer`).
+    pub fn parts(&self) -> (&[usize], &'a str, bool) {
+        match self {
+            Patch::Inner(path, html) => (path, html, false),
+            Patch::Outer(path, html) => (path, html, true),
+        }
+    }
+}
+
 /// Elements without content or closing tag in HTML. A tag that ends in `/>` is taken as closed too,
 /// as it is in SVG (`<rect … />`).
 const VOID: [&str; 14] = [
@@ -73,30 +83,26 @@ fn elements(s: &str) -> Option<Vec<Element<'_>>> {
             return None;
         }
         let (open_end, closed) = tag_end(s, i)?;
-        if closed {
-            out.push(Element {
-                open: &s[i..open_end],
-                inner: "",
-                whole: &s[i..open_end],
-            });
-            i = open_end;
-            continue;
-        }
-        // The matching closing tag: count the elements opened and closed in between.
+        // The matching closing tag (its start and end; none for an element that closes itself):
+        // count the elements opened and closed in between.
         let (mut depth, mut k) = (1usize, open_end);
-        let close = loop {
-            let p = k + s[k..].find('<')?;
-            if s[p..].starts_with("</") {
-                let q = p + s[p..].find('>')? + 1;
-                depth -= 1;
-                if depth == 0 {
-                    break (p, q);
+        let close = if closed {
+            (open_end, open_end)
+        } else {
+            loop {
+                let p = k + s[k..].find('<')?;
+                if s[p..].starts_with("</") {
+                    let q = p + s[p..].find('>')? + 1;
+                    depth -= 1;
+                    if depth == 0 {
+                        break (p, q);
+                    }
+                    k = q;
+                } else {
+                    let (q, closed) = tag_end(s, p)?;
+                    depth += usize::from(!closed);
+                    k = q;
                 }
-                k = q;
-            } else {
-                let (q, closed) = tag_end(s, p)?;
-                depth += usize::from(!closed);
-                k = q;
             }
         };
         out.push(Element {
@@ -153,12 +159,7 @@ fn diff<'a>(
 /// each patch is a few calls into the browser to find its element, then a parse, so many patches, or
 /// patches that parse most of the markup anyway, lose to one parse of it all.
 pub fn worth_patching(patches: &[Patch<'_>], new: &str) -> bool {
-    let replaced: usize = patches
-        .iter()
-        .map(|p| match p {
-            Patch::Inner(_, h) | Patch::Outer(_, h) => h.len(),
-        })
-        .sum();
+    let replaced: usize = patches.iter().map(|p| p.parts().1.len()).sum();
     patches.len() <= MAX_PATCHES && replaced * 2 <= new.len()
 }
 
@@ -169,10 +170,7 @@ pub const MAX_PATCHES: usize = 12;
 pub fn apply(old: &str, patches: &[Patch<'_>]) -> Option<String> {
     let mut html = old.to_string();
     for p in patches {
-        let (path, new, outer) = match p {
-            Patch::Inner(path, new) => (path, *new, false),
-            Patch::Outer(path, new) => (path, *new, true),
-        };
+        let (path, new, outer) = p.parts();
         // The byte range of the content (or the element) at the path.
         let (mut from, mut to) = (0, html.len());
         for (level, &i) in path.iter().enumerate() {

@@ -86,15 +86,14 @@ fn set_html(e: &Element, slot: usize, html: &str) {
 /// Applies `patches` under `e`; false if a path leads nowhere (the caller then sets everything).
 fn patch(e: &Element, patches: &[Patch<'_>]) -> bool {
     for p in patches {
-        let (path, html) = match p {
-            Patch::Inner(path, html) | Patch::Outer(path, html) => (path, *html),
-        };
+        let (path, html, outer) = p.parts();
         let Some(target) = element_at(e, path) else {
             return false;
         };
-        match p {
-            Patch::Inner(..) => target.set_inner_html(html),
-            Patch::Outer(..) => target.set_outer_html(html),
+        if outer {
+            target.set_outer_html(html);
+        } else {
+            target.set_inner_html(html);
         }
     }
     true

@@ -27,18 +27,17 @@ pub fn decimate(xs: &[f64], ys: &[f64], x_range: (f64, f64), columns: usize) -> 
     }
     let n = xs.len().min(ys.len());
     let (xs, ys) = (&xs[..n], &ys[..n]);
-    // NaN fails every comparison; x within the finite range is finite.
-    let valid = |x: f64, y: f64| x >= x0 && x <= x1 && y.is_finite();
     let cols = columns.max(1);
+    let bins = Bins::new(x0, x1, cols);
     if n <= PASS_THROUGH_PER_COLUMN.saturating_mul(cols) {
         return xs
             .iter()
             .zip(ys)
-            .filter(|(x, y)| valid(**x, **y))
+            .filter(|(x, y)| bins.valid(**x, **y))
             .map(|(x, y)| (*x, *y))
             .collect();
     }
-    runs(xs, ys, &Bins::new(x0, x1, cols), ascending(xs))
+    runs(xs, ys, &bins, ascending(xs))
 }
 
 /// Whether `xs` ascend (each at most the next, none NaN), as most series do (time, frequency).
@@ -70,6 +69,12 @@ impl Bins {
             width: x1 - x0,
             cols,
         }
+    }
+
+    /// Whether a point is drawn: x in the range, y finite (NaN fails every comparison, and an x in
+    /// the finite range is finite).
+    fn valid(&self, x: f64, y: f64) -> bool {
+        x >= self.x0 && x <= self.x1 && y.is_finite()
     }
 
     /// The column of `x` in the range: column k covers [x0 + k·w/cols, x0 + (k+1)·w/cols); NaN
@@ -115,10 +120,9 @@ impl Bins {
 /// most the run's [`Bins::inside`] is in the run's column without dividing: only points within
 /// rounding of a column edge are binned exactly. The same runs either way.
 fn runs(xs: &[f64], ys: &[f64], bins: &Bins, sorted: bool) -> Vec<(f64, f64)> {
-    let (x0, x1) = (bins.x0, bins.x1);
     let (from, to) = if sorted {
-        let from = xs.partition_point(|x| *x < x0);
-        (from, xs.partition_point(|x| *x <= x1).max(from))
+        let from = xs.partition_point(|x| *x < bins.x0);
+        (from, xs.partition_point(|x| *x <= bins.x1).max(from))
     } else {
         (0, xs.len())
     };
@@ -136,8 +140,7 @@ fn runs(xs: &[f64], ys: &[f64], bins: &Bins, sorted: bool) -> Vec<(f64, f64)> {
     let (mut lo, mut hi, mut inside) = (0.0, 0.0, f64::NEG_INFINITY);
     for i in from..to {
         let (x, y) = (xs_in[i], ys_in[i]);
-        // NaN fails every comparison; x within the finite range is finite.
-        if !(x >= x0 && x <= x1 && y.is_finite()) {
+        if !bins.valid(x, y) {
             continue;
         }
         let column = if x <= inside {

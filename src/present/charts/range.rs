@@ -4,21 +4,11 @@
 /// Largest magnitude a chart range may have (keeps spans finite).
 const RANGE_LIMIT: f64 = 1e150;
 
-/// The finite hull of some values.
+/// The finite hull of some values (a plain loop: a chart's series have thousands of samples, and at
+/// the page's opt-level an iterator chain of filter and fold is not inlined).
 pub(super) fn hull(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
-    values
-        .into_iter()
-        .filter(|v| v.is_finite())
-        .fold(None, |acc, v| match acc {
-            None => Some((v, v)),
-            Some((a, b)) => Some((a.min(v), b.max(v))),
-        })
-}
-
-/// [`hull`] of a slice, in a plain loop (a chart's samples: thousands per series).
-pub(super) fn hull_of(values: &[f64]) -> Option<(f64, f64)> {
     let mut acc: Option<(f64, f64)> = None;
-    for &v in values {
+    for v in values {
         if v.is_finite() {
             acc = Some(match acc {
                 None => (v, v),
