@@ -932,7 +932,7 @@ fn exported_configs_round_trip_exactly() {
         let run = sprung_with(&s.to_json_pretty(), &["metrics"]);
         ok(&run);
         let want = serde_json::to_string_pretty(&sprung::present::export::metrics_report(
-            &Analysis::run(&s).unwrap(),
+            &sprung::core::figures::Figures::of(&Analysis::run(&s).unwrap()),
         ))
         .unwrap();
         assert_eq!(run.stdout.trim_end(), want, "{}", s.to_json_pretty());

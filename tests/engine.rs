@@ -243,14 +243,17 @@ fn a_staged_update_equals_a_whole_one_and_commits_only_at_the_end() {
     assert_eq!(engine.last().unwrap(), &staged);
 }
 
-/// `Analysis::figures` (what `sprung metrics` prints) is `Analysis::run` with the traces left out:
-/// every other field equal, for every preset, a step and a random road, a sampled loop with a clipped
-/// actuator, and a PID loop with more controller states.
+/// `Analysis::figures` (what `sprung metrics` prints, without traces) gives the figures of
+/// `Analysis::run` to the bit, for every preset, step, bump and random roads, a sampled loop with a
+/// clipped actuator, a PID loop with more controller states, a disturbance at or after the last
+/// sample, a flat road, a road so high that the weighted moments overflow, other bands and steps,
+/// and 60 s.
 #[test]
 fn the_figures_without_traces_equal_those_of_a_whole_run() {
+    use sprung::core::figures::Figures;
     use sprung::core::scenario::{Preset, RoadKind};
     let mut cases: Vec<Scenario> = Preset::ALL.iter().map(|p| p.scenario()).collect();
-    for kind in [RoadKind::Step, RoadKind::Iso8608] {
+    for kind in [RoadKind::Step, RoadKind::Bump, RoadKind::Iso8608] {
         let mut s = Scenario::default();
         s.road.kind = kind;
         cases.push(s);
@@ -263,18 +266,38 @@ fn the_figures_without_traces_equal_those_of_a_whole_run() {
     pid.pid.travel.kd = 1e3;
     pid.pid.travel.ki = 1.27e4;
     cases.push(pid);
+    for start in [0.0, 4.999, 5.0, 7.0] {
+        let mut s = Scenario::default();
+        s.road.start = start;
+        cases.push(s);
+    }
+    for height in [0.0, 1e150, -1e-300] {
+        let mut s = Scenario::default();
+        s.road.height = height;
+        cases.push(s);
+    }
+    for band in [0.001, 0.3] {
+        cases.push(Scenario {
+            settling_band: band,
+            ..Scenario::default()
+        });
+    }
+    for (dt, duration) in [(1e-4, 1.3), (1e-2, 5.0), (1e-3, 60.0)] {
+        cases.push(Scenario {
+            dt,
+            duration,
+            ..Scenario::default()
+        });
+    }
     for s in &cases {
-        let whole = Analysis::run(s).unwrap();
+        let Ok(whole) = Analysis::run(s) else {
+            assert!(Analysis::figures(s).is_err(), "{s:?}");
+            continue;
+        };
         let figures = Analysis::figures(s).unwrap();
-        for (f, w) in figures.suspensions.iter().zip(&whole.suspensions) {
-            assert!(f.trace.signals.iter().all(Vec::is_empty), "{:?}", f.which);
-            assert_eq!(w.trace.signals[0].len(), whole.t.len());
-        }
-        let mut without = whole.clone();
-        for r in &mut without.suspensions {
-            r.trace = Default::default();
-        }
-        assert_eq!(figures, without, "{s:?}");
+        let want = Figures::of(&whole);
+        assert_eq!(format!("{figures:?}"), format!("{want:?}"), "{s:?}");
+        assert_eq!(figures, want, "{s:?}");
     }
 }
 

@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use crate::core::closed_loop::{self, ClosedLoop};
 use crate::core::comfort::{self, Comfort, WkFilter};
+use crate::core::figures::Figures;
 use crate::core::hardware::{self, Gains};
 use crate::core::lanes;
 use crate::core::lqr::{self, LqrDesign};
@@ -72,20 +73,17 @@ impl Analysis {
         Ok(engine.commit(job))
     }
 
-    /// [`Analysis::run`] without the traces: every figure the same, every suspension's trace empty
-    /// (what `sprung metrics` prints). On x86-64 (the build of `core::lanes`) the suspensions are taken one
-    /// after another, each simulated into the buffers of the one before, so that a one-off run
-    /// touches a third of the memory (first-touch page faults are a third of a short run's time).
-    pub fn figures(s: &Scenario) -> Result<Analysis> {
+    /// The figures of [`Analysis::run`] that `sprung metrics` prints ([`Figures`]), without the
+    /// traces, the sample times, the random-road figures or the bound. On x86-64 (the build of
+    /// `core::lanes`) a suspension's pass keeps summaries of blocks of samples and the tyre
+    /// deflection only ([`lanes::Lean`]), since first-touch page faults are a large part of a
+    /// one-off run's time; a sampled loop, the hardware figures and moments that overflow take the
+    /// trace, each suspension simulated into the buffers of the one before.
+    pub fn figures(s: &Scenario) -> Result<Figures> {
         let mut engine = Engine::default();
-        let mut job = engine.begin(s)?;
-        job.pass.set_lean();
+        let mut job = engine.begin_with(s, true)?;
         while !engine.step(&mut job) {}
-        let mut a = engine.commit(job);
-        for r in &mut a.suspensions {
-            r.trace = Arc::default();
-        }
-        Ok(a)
+        Ok(Figures::of(&engine.commit(job)))
     }
 
     pub fn get(&self, which: Suspension) -> &SuspensionResult {
@@ -187,6 +185,21 @@ fn not_settling(which: Suspension, pz: &PoleZero) -> Option<Error> {
     })
 }
 
+/// The sample times of `s`.
+fn sample_times(s: &Scenario) -> Arc<[f64]> {
+    (0..=s.steps())
+        .map(|k| road::sample_time(k, s.dt))
+        .collect()
+}
+
+/// What a run of [`Analysis::figures`] leaves out, in its place (never shown: [`Figures`] has none).
+fn not_computed(what: &str) -> Error {
+    Error::Numerical {
+        what: what.into(),
+        reason: "not computed in a run without traces".into(),
+    }
+}
+
 /// What the hardware gains depend on: the design vehicle, the weights, the sample time, the road's
 /// class and speed (the Kalman filter's process noise) and the sensors.
 type GainsKey = (Vehicle, LqrConfig, f64, Road, Sensors);
@@ -227,6 +240,12 @@ impl Engine {
     /// several frames and show its progress; [`Engine::finish`] commits the result. Until then
     /// [`Engine::last`] still holds the previous analysis, and dropping the job changes nothing.
     pub fn begin(&mut self, s: &Scenario) -> Result<Job> {
+        self.begin_with(s, false)
+    }
+
+    /// [`Engine::begin`]; `lean` for a run of [`Analysis::figures`], which leaves out the sample
+    /// times, the random-road figures and the bound (and in which nothing is kept for later).
+    fn begin_with(&mut self, s: &Scenario, lean: bool) -> Result<Job> {
         s.validate()?;
         let mut rec = Recomputed::default();
 
@@ -250,9 +269,10 @@ impl Engine {
             Some((k, t, zr)) if *k == road_key => (t.clone(), zr.clone()),
             _ => {
                 rec.road = true;
-                let t: Arc<[f64]> = (0..=s.steps())
-                    .map(|k| road::sample_time(k, s.dt))
-                    .collect();
+                let t = match lean {
+                    true => Arc::default(),
+                    false => sample_times(s),
+                };
                 (t, road::shared_samples(s))
             }
         };
@@ -281,10 +301,9 @@ impl Engine {
             |cl: &ClosedLoop,
              which: Suspension,
              noise: Option<&(nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>)>| {
-                (
-                    road_model,
-                    cost,
-                    random_road::figures_with_noise(
+                let figures = match lean {
+                    true => Err(not_computed("random-road figures")),
+                    false => random_road::figures_with_noise(
                         cl,
                         &plant,
                         &road_model,
@@ -292,7 +311,8 @@ impl Engine {
                         which.key(),
                         noise,
                     ),
-                )
+                };
+                (road_model, cost, figures)
             };
         let mut slots: Vec<LoopSlot> = Vec::with_capacity(3);
         for which in Suspension::ALL {
@@ -378,6 +398,7 @@ impl Engine {
         let bound_key = (plant, road_model, s.lqr.clone());
         let bound = match &self.bound {
             Some((k, b)) if *k == bound_key => b.clone(),
+            _ if lean => Err(not_computed("j_bound")),
             _ => crate::core::bound::j_bound(s),
         };
         self.bound = Some((bound_key, bound.clone()));
@@ -394,7 +415,8 @@ impl Engine {
             slots,
             wk,
             traces: vec![None, None, None],
-            pass: lanes::JobState::default(),
+            lean: vec![None, None, None],
+            pass: lanes::JobState::new(lean),
             comforts: vec![None, None, None],
             results: Vec::with_capacity(3),
             stage: 0,
@@ -427,7 +449,16 @@ impl Engine {
                 _ => {
                     job.rec.simulated[stage] = true;
                     let slot = &job.slots[stage];
+                    job.lean[stage] = match (&slot.sampled, on) {
+                        (None, false) => job.pass.figures(s, &slot.discrete, &job.wk, &job.zr),
+                        _ => None,
+                    };
+                    if job.t.len() != job.zr.len() && job.lean[stage].is_none() {
+                        // A run without traces that takes the trace after all needs the times.
+                        job.t = sample_times(s);
+                    }
                     match &slot.sampled {
+                        _ if job.lean[stage].is_some() => (Arc::default(), None),
                         Some(sm) => {
                             let (trace, figures) = sm.run(&job.zr);
                             (Arc::new(trace), Some(figures))
@@ -466,6 +497,7 @@ impl Engine {
             let which = Suspension::ALL[i];
             let previous = self.last.as_ref().map(|l| l.get(which));
             job.comforts[i] = match (previous, &job.traces[i]) {
+                _ if job.lean[i].is_some() => None,
                 (Some(p), _) if !job.rec.simulated[i] => Some(p.comfort),
                 (_, Some(trace)) => Some(comfort::assess_with(
                     &job.t,
@@ -481,12 +513,18 @@ impl Engine {
             let i = stage - 6;
             let which = Suspension::ALL[i];
             let trace = job.traces[i].take().unwrap_or_default();
-            let comfort = job.comforts[i].take().unwrap_or_else(|| {
-                comfort::assess(&job.t, &trace, &s.plant_vehicle(), s.road.start, &job.wk)
-            });
+            let lean = job.lean[i].take();
+            let comfort = match (&lean, job.comforts[i].take()) {
+                (Some((_, c)), _) => *c,
+                (None, Some(c)) => c,
+                (None, None) => {
+                    comfort::assess(&job.t, &trace, &s.plant_vehicle(), s.road.start, &job.wk)
+                }
+            };
             let previous = self.last.as_ref().map(|l| l.get(which));
-            let metrics = match previous {
-                Some(p)
+            let metrics = match (previous, lean) {
+                (_, Some((metrics, _))) => metrics,
+                (Some(p), None)
                     if !job.rec.simulated[i]
                         && p.metrics.len() == Output::ALL.len()
                         && self.last.as_ref().is_some_and(|l| {
@@ -577,6 +615,8 @@ pub struct Job {
     slots: Vec<LoopSlot>,
     wk: WkFilter,
     traces: Vec<Option<Arc<Trace>>>,
+    /// Per suspension, in a run without traces, its figures when the pass gave them.
+    lean: Vec<Option<(Vec<StepMetrics>, Comfort)>>,
     /// The native simulation pass's moments and buffers ([`lanes`]).
     pass: lanes::JobState,
     comforts: Vec<Option<comfort::Comfort>>,

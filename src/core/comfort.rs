@@ -536,6 +536,12 @@ pub fn assess(t: &[f64], trace: &Trace, plant: &Vehicle, start: f64, filter: &Wk
     figures_of(trace, plant, i0, filter.dt(), weighted)
 }
 
+/// Whether `m` are the moments of exactly `samples` samples, all finite (so that their figures are
+/// those [`assess`] computes).
+fn known(m: &Moments, samples: usize) -> bool {
+    m.count > 0 && m.count == samples && m.s2.is_finite() && m.s4.is_finite() && m.peak.is_finite()
+}
+
 /// [`assess`], with the moments of the weighted body acceleration from `index_before(t, start)` on
 /// when they are known already (from the simulation's pass, [`crate::core::lanes`]). Moments that
 /// overflowed, or are not finite, are recomputed, as [`assess`] computes them.
@@ -551,17 +557,28 @@ pub(crate) fn assess_with(
     let i0 = index_before(t, start);
     // Moments of exactly the samples from i0 on, all finite.
     let samples = trace.get(Output::BodyAccel).len().saturating_sub(i0);
-    let known = moments.filter(|m| {
-        m.count > 0
-            && m.count == samples
-            && m.s2.is_finite()
-            && m.s4.is_finite()
-            && m.peak.is_finite()
-    });
-    match known {
+    match moments.filter(|m| known(m, samples)) {
         Some(m) => figures_of(trace, plant, i0, filter.dt(), m.figures(filter.dt())),
         None => assess(t, trace, plant, start, filter),
     }
+}
+
+/// [`assess`] of a run without traces: from the tyre deflection at every sample, the largest
+/// |travel| (as `metrics::max_abs` of the travel) and the weighted moments from sample `i0` on;
+/// `None` when the moments are not finite (only the trace's weighted signal gives the figures then).
+/// Only the native pass ([`crate::core::lanes`]) runs without traces.
+#[cfg(target_arch = "x86_64")]
+pub(crate) fn assess_lean(
+    tyre_defl: &[f64],
+    working_space: f64,
+    plant: &Vehicle,
+    i0: usize,
+    dt: f64,
+    moments: &Moments,
+) -> Option<Comfort> {
+    let samples = tyre_defl.len().saturating_sub(i0);
+    known(moments, samples)
+        .then(|| tyre_figures(tyre_defl, working_space, plant, i0, dt, moments.figures(dt)))
 }
 
 /// The figures of [`assess`] from the weighted body acceleration's (aw, peak, VDV), over the samples
@@ -571,11 +588,30 @@ fn figures_of(
     plant: &Vehicle,
     i0: usize,
     dt: f64,
+    weighted: (f64, f64, f64),
+) -> Comfort {
+    let working_space = max_abs(trace.get(Output::Travel));
+    tyre_figures(
+        trace.get(Output::TyreDefl),
+        working_space,
+        plant,
+        i0,
+        dt,
+        weighted,
+    )
+}
+
+/// [`figures_of`] from the tyre deflection `x3` and the working space.
+fn tyre_figures(
+    x3: &[f64],
+    working_space: f64,
+    plant: &Vehicle,
+    i0: usize,
+    dt: f64,
     (aw, peak, vdv): (f64, f64, f64),
 ) -> Comfort {
     let crest_factor = if aw > 0.0 { peak / aw } else { 0.0 };
 
-    let x3 = trace.get(Output::TyreDefl);
     let window = i0.min(x3.len())..x3.len();
     let dynamic_tyre_load = if plant.tyre_damping == 0.0 || x3.len() < 2 {
         // No damping (the paper's tyre): the force is the spring's alone, and its loops are tight.
@@ -595,7 +631,6 @@ fn figures_of(
         };
         tyre_load(window, force, plant)
     };
-    let working_space = max_abs(trace.get(Output::Travel));
     Comfort {
         weighted_rms_accel: aw,
         label: ComfortLabel::from_aw(aw),

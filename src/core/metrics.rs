@@ -34,6 +34,23 @@ pub fn index_before(t: &[f64], t0: f64) -> usize {
     t.partition_point(|&x| x < t0 - 1e-9 * dt).saturating_sub(1)
 }
 
+/// [`index_before`] of the `len` times `time(0) … time(len − 1)` (ascending), without a slice of them.
+pub fn index_before_by(len: usize, time: impl Fn(usize) -> f64, t0: f64) -> usize {
+    let dt = if len > 1 { time(1) - time(0) } else { 1.0 };
+    let before = |k: usize| time(k) < t0 - 1e-9 * dt;
+    // The first k at which `before` fails (it holds for a prefix: the times ascend), by bisection.
+    let (mut lo, mut hi) = (0, len);
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if before(mid) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    lo.saturating_sub(1)
+}
+
 /// The figures of one signal `y` on times `t`.
 pub fn step_metrics(t: &[f64], y: &[f64], t0: f64, band: f64) -> StepMetrics {
     let none = StepMetrics {
@@ -269,6 +286,35 @@ mod tests {
             rise_time,
             settling_time,
             step_like,
+        }
+    }
+
+    /// The index found from a time function is the one found in the slice of the same times, for
+    /// the grids the engine makes (k·dt), start times before, on, between and after the samples,
+    /// within rounding of one, and NaN.
+    #[test]
+    fn the_index_from_a_time_function_is_that_of_the_slice() {
+        for dt in [1e-4, 1e-3, 2e-3, 1.0 / 3.0, 0.1, 1e-2] {
+            for len in [0, 1, 2, 3, 1001, 5001] {
+                let t: Vec<f64> = (0..len)
+                    .map(|k| crate::core::road::sample_time(k, dt))
+                    .collect();
+                let mut starts = vec![-1.0, 0.0, 1e-12, f64::NAN, f64::INFINITY, -f64::INFINITY];
+                for k in [1, 2, len / 3, len / 2, len.saturating_sub(1), len + 4] {
+                    let at = k as f64 * dt;
+                    starts.extend([at, at * (1.0 + 1e-12), at * (1.0 - 1e-12), at + 0.4 * dt]);
+                    starts.extend([at - 1e-9 * dt, at - 2e-9 * dt, at - 0.5e-9 * dt]);
+                }
+                for t0 in starts {
+                    let by =
+                        super::index_before_by(len, |k| crate::core::road::sample_time(k, dt), t0);
+                    assert_eq!(
+                        by,
+                        super::index_before(&t, t0),
+                        "dt {dt}, len {len}, t0 {t0}"
+                    );
+                }
+            }
         }
     }
 

@@ -7,6 +7,7 @@ pub mod closed_loop;
 pub mod comfort;
 pub mod digital;
 pub mod estimator;
+pub mod figures;
 pub mod freq;
 pub mod hardware;
 pub(crate) mod lanes;

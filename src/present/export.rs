@@ -8,6 +8,7 @@ use std::io::{self, Write};
 use serde::Serialize;
 
 use crate::core::analysis::Analysis;
+use crate::core::figures::Figures;
 use crate::core::freq::{self, FreqGrid, FreqResponse, FREQ_OUTPUTS};
 use crate::core::poles::{self, Pole, Stability};
 use crate::core::random_road::{self, RoadFigures};
@@ -125,8 +126,9 @@ pub struct MetricsReport {
     pub lqr: MetricsSuspension,
 }
 
-/// The figures table of `a` (what `sprung metrics` prints and the page's `#metrics` cells carry).
-pub fn metrics_report(a: &Analysis) -> MetricsReport {
+/// The figures table of `a` (what `sprung metrics` prints and the page's `#metrics` cells carry;
+/// [`Figures::of`] takes them from an analysis).
+pub fn metrics_report(a: &Figures) -> MetricsReport {
     let entry = |s: Suspension, o: Output| {
         let m = a.metric(s, o);
         MetricsEntry {

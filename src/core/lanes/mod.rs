@@ -12,7 +12,9 @@
 //! for the filter of [`crate::core::comfort::wk_state_space`]; anything else, and the wasm build, takes
 //! the scalar loops ([`run`] returns `None`).
 
-use crate::core::comfort::{Moments, WkFilter};
+use crate::core::comfort::{Comfort, Moments, WkFilter};
+use crate::core::metrics::StepMetrics;
+use crate::core::scenario::Scenario;
 use crate::core::simulate::{Discrete, Trace};
 
 /// What a job of the engine keeps of this pass: per suspension the weighted moments it left for the
@@ -27,14 +29,26 @@ pub(crate) struct JobState {
     lean: bool,
     #[cfg(target_arch = "x86_64")]
     spare: Trace,
+    /// The buffers of [`JobState::figures`].
+    #[cfg(target_arch = "x86_64")]
+    scratch: avx::Scratch,
 }
 
 impl JobState {
-    /// Runs without traces from now on: each suspension's buffers go to the next.
-    pub(crate) fn set_lean(&mut self) {
+    /// The state of a job; `lean` for a run without traces, in which each suspension's buffers go to
+    /// the next and [`JobState::figures`] applies.
+    pub(crate) fn new(lean: bool) -> Self {
         #[cfg(target_arch = "x86_64")]
         {
-            self.lean = true;
+            JobState {
+                lean,
+                ..JobState::default()
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let _ = lean;
+            JobState::default()
         }
     }
 
@@ -71,6 +85,46 @@ impl JobState {
         #[cfg(not(target_arch = "x86_64"))]
         {
             let _ = (i, d, wk, zr, from);
+            None
+        }
+    }
+
+    /// In a run without traces, the step figures of [`crate::core::Output::PAPER`] and the comfort
+    /// figures of the loop `d` of `s` without its trace ([`avx::Lean`]): the simulation's pass keeps
+    /// summaries of blocks of samples, and the step figures are found in them, re-simulating the few
+    /// blocks they point to. `None` where the pass does not apply, where the disturbance starts at or
+    /// after the last sample, or where the weighted moments are not finite (the trace gives them then).
+    #[inline(always)]
+    pub(crate) fn figures(
+        &mut self,
+        s: &Scenario,
+        d: &Discrete,
+        wk: &WkFilter,
+        zr: &[f64],
+    ) -> Option<(Vec<StepMetrics>, Comfort)> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if !self.lean {
+                return None;
+            }
+            let dt = s.dt;
+            let time = move |k: usize| crate::core::road::sample_time(k, dt);
+            let from = crate::core::metrics::index_before_by(zr.len(), time, s.road.start);
+            let scratch = &mut self.scratch;
+            let lean = avx::figures(d, wk, zr, from, &time, s.settling_band, scratch)?;
+            let comfort = crate::core::comfort::assess_lean(
+                &scratch.tyre_defl,
+                lean.working_space,
+                &s.plant_vehicle(),
+                from,
+                dt,
+                &lean.moments,
+            )?;
+            Some((lean.metrics, comfort))
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let _ = (s, d, wk, zr);
             None
         }
     }
@@ -137,317 +191,9 @@ pub(crate) fn run_into(
 }
 
 #[cfg(target_arch = "x86_64")]
-mod avx {
-    use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_andnot_pd, _mm256_castpd256_pd128, _mm256_cmp_pd,
-        _mm256_extractf128_pd, _mm256_loadu_pd, _mm256_movemask_pd, _mm256_mul_pd,
-        _mm256_permute4x64_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm_cvtsd_f64, _mm_unpackhi_pd,
-        _CMP_LT_OQ,
-    };
-
-    use crate::core::comfort::{Moments, WkFilter};
-    use crate::core::simulate::{Discrete, Trace, REST_BELOW, TINY};
-    use crate::core::Output;
-
-    const L: usize = 4;
-
-    /// A discretised loop of order `N` in `G` lanes of rows: the state rows but the road's
-    /// (0 … N−2), then the five outputs; column j holds every row's coefficient of x[j].
-    struct SimLanes<const N: usize, const G: usize> {
-        cols: [[[f64; L]; G]; N],
-        /// Γ in the state rows, 0 in the outputs'.
-        gamma: [[f64; L]; G],
-        /// Per lane group, the state rows' lanes as the bits of a movemask.
-        state_bits: [i32; G],
-        inv_dt: f64,
-    }
-
-    impl<const N: usize, const G: usize> SimLanes<N, G> {
-        fn new(d: &Discrete) -> Option<Self> {
-            let sizes = d.phi.len() == N * N && d.gamma.len() == N && d.c.len() == 5 * N;
-            if d.n != N || !sizes || N + 4 > G * L {
-                return None;
-            }
-            let mut cols = [[[0.0; L]; G]; N];
-            for (j, col) in cols.iter_mut().enumerate() {
-                for r in 0..N + 4 {
-                    col[r / L][r % L] = if r + 1 < N {
-                        d.phi[r * N + j]
-                    } else {
-                        d.c[(r + 1 - N) * N + j]
-                    };
-                }
-            }
-            let mut gamma = [[0.0; L]; G];
-            let mut state_bits = [0; G];
-            for r in 0..N - 1 {
-                gamma[r / L][r % L] = d.gamma[r];
-                state_bits[r / L] |= 1 << (r % L);
-            }
-            Some(SimLanes {
-                cols,
-                gamma,
-                state_bits,
-                inv_dt: 1.0 / d.dt,
-            })
-        }
-    }
-
-    /// The Wk cascade (8 states and the input state) in two lanes of rows; column 8 is the input
-    /// state's.
-    struct WkLanes {
-        cols: [[[f64; L]; 2]; 9],
-        gamma: [[f64; L]; 2],
-        /// The output row's coefficients of rows 4–7 (rows 0–3 have none), and of the input state.
-        c_hi: [f64; L],
-        c_input: f64,
-        inv_dt: f64,
-    }
-
-    impl WkLanes {
-        fn new(wk: &WkFilter) -> Option<WkLanes> {
-            let (phi, gamma, c) = wk.cascade()?;
-            let mut lanes = WkLanes {
-                cols: [[[0.0; L]; 2]; 9],
-                gamma: [[0.0; L]; 2],
-                c_hi: [0.0; L],
-                c_input: c[8],
-                inv_dt: 1.0 / wk.dt(),
-            };
-            for (j, col) in lanes.cols.iter_mut().enumerate() {
-                for r in 0..8 {
-                    col[r / L][r % L] = phi[r * 9 + j];
-                }
-            }
-            for (r, g) in gamma[..8].iter().enumerate() {
-                lanes.gamma[r / L][r % L] = *g;
-            }
-            lanes.c_hi.copy_from_slice(&c[4..8]);
-            Some(lanes)
-        }
-    }
-
-    /// The lanes of `a` whose magnitude is below `limit`, as a mask.
-    #[inline(always)]
-    unsafe fn below(a: __m256d, limit: __m256d) -> __m256d {
-        let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), a);
-        _mm256_cmp_pd::<_CMP_LT_OQ>(abs, limit)
-    }
-
-    /// Lane `l` of `v` in every lane.
-    #[inline(always)]
-    unsafe fn spread(v: __m256d, l: usize) -> __m256d {
-        match l {
-            0 => _mm256_permute4x64_pd::<0x00>(v),
-            1 => _mm256_permute4x64_pd::<0x55>(v),
-            2 => _mm256_permute4x64_pd::<0xAA>(v),
-            _ => _mm256_permute4x64_pd::<0xFF>(v),
-        }
-    }
-
-    /// Lane `l` of `v`.
-    #[inline(always)]
-    unsafe fn get(v: __m256d, l: usize) -> f64 {
-        let half = if l < 2 {
-            _mm256_castpd256_pd128(v)
-        } else {
-            _mm256_extractf128_pd::<1>(v)
-        };
-        if l % 2 == 0 {
-            _mm_cvtsd_f64(half)
-        } else {
-            _mm_cvtsd_f64(_mm_unpackhi_pd(half, half))
-        }
-    }
-
-    #[inline(always)]
-    unsafe fn load(p: &[f64; L]) -> __m256d {
-        _mm256_loadu_pd(p.as_ptr())
-    }
-
-    /// The filter's state: rows 0–3 and 4–7, and the input state.
-    struct WkState {
-        lo: __m256d,
-        hi: __m256d,
-        input: f64,
-    }
-
-    impl WkState {
-        /// The weighted output: Σ c[j]·w[j] over j = 4 … 7 from 0.0, then the input's term (as
-        /// `WkFilter::each`).
-        #[inline(always)]
-        unsafe fn output(&self, f: &WkLanes) -> f64 {
-            let terms = _mm256_mul_pd(load(&f.c_hi), self.hi);
-            let mut y = 0.0;
-            for l in 0..L {
-                y += get(terms, l);
-            }
-            y + f.c_input * self.input
-        }
-
-        /// One step from input `u0` to `u1`. Each row sums its terms from 0.0 over the columns in
-        /// order, then the input state's and the slope's, and a value below 1e-285 is flushed (as
-        /// `WkFilter::each`). Rows 0–3 end by column 4, and the columns they would skip hold exact
-        /// zeros, whose terms (zeros) change no bit of a finite sum.
-        #[inline(always)]
-        unsafe fn step(&mut self, f: &WkLanes, u0: f64, u1: f64) {
-            let v = _mm256_set1_pd((u1 - u0) * f.inv_dt);
-            let mut lo = _mm256_setzero_pd();
-            let mut hi = _mm256_setzero_pd();
-            for j in 0..4 {
-                let b = spread(self.lo, j);
-                lo = _mm256_add_pd(lo, _mm256_mul_pd(load(&f.cols[j][0]), b));
-                hi = _mm256_add_pd(hi, _mm256_mul_pd(load(&f.cols[j][1]), b));
-            }
-            for j in 4..8 {
-                let b = spread(self.hi, j - 4);
-                hi = _mm256_add_pd(hi, _mm256_mul_pd(load(&f.cols[j][1]), b));
-            }
-            let b = _mm256_set1_pd(self.input);
-            let tiny = _mm256_set1_pd(TINY);
-            let mut rows = [lo, hi];
-            for (g, a) in rows.iter_mut().enumerate() {
-                let with_input = _mm256_add_pd(*a, _mm256_mul_pd(load(&f.cols[8][g]), b));
-                let value = _mm256_add_pd(with_input, _mm256_mul_pd(load(&f.gamma[g]), v));
-                *a = _mm256_andnot_pd(below(value, tiny), value);
-            }
-            [self.lo, self.hi] = rows;
-            self.input = u1;
-        }
-    }
-
-    /// The pass itself (see the module docs), compiled for AVX2; `wk` is `Some` when `WK`.
-    ///
-    /// Safety: the CPU must have AVX2.
-    #[target_feature(enable = "avx2")]
-    unsafe fn pass<const N: usize, const G: usize, const WK: bool>(
-        sim: &SimLanes<N, G>,
-        wk: Option<&WkLanes>,
-        zr: &[f64],
-        from: usize,
-        out: &mut [Vec<f64>; 5],
-    ) -> Option<Moments> {
-        let len = zr.len();
-        for signal in out.iter_mut() {
-            signal.clear();
-            signal.reserve(len);
-        }
-        let mut moments = Moments::default();
-        // The state rows but the road's, in lanes; the road state is the road sample itself.
-        let mut x = [_mm256_setzero_pd(); G];
-        let mut filter = WkState {
-            lo: _mm256_setzero_pd(),
-            hi: _mm256_setzero_pd(),
-            input: 0.0,
-        };
-        let mut u_prev = 0.0;
-        let accel = N - 1 + Output::BodyAccel.index();
-        let (tiny, rest_below) = (_mm256_set1_pd(TINY), _mm256_set1_pd(REST_BELOW));
-        for k in 0..len {
-            // -0.0 is the identity of addition, as in `Iterator::sum`.
-            let mut acc = [_mm256_set1_pd(-0.0); G];
-            for j in 0..N {
-                let b = if j + 1 < N {
-                    spread(x[j / L], j % L)
-                } else {
-                    _mm256_set1_pd(zr[k])
-                };
-                for (a, p) in acc.iter_mut().zip(&sim.cols[j]) {
-                    *a = _mm256_add_pd(*a, _mm256_mul_pd(load(p), b));
-                }
-            }
-            for (o, signal) in out.iter_mut().enumerate() {
-                let r = N - 1 + o;
-                signal.spare_capacity_mut()[k].write(get(acc[r / L], r % L));
-            }
-            if let (true, Some(f)) = (WK, wk) {
-                let u = get(acc[accel / L], accel % L);
-                if k == 0 {
-                    filter.input = u;
-                } else {
-                    filter.step(f, u_prev, u);
-                }
-                u_prev = u;
-                if k >= from {
-                    moments.add(filter.output(f));
-                }
-            }
-            let Some(&z_next) = zr.get(k + 1) else {
-                break;
-            };
-            // At rest (see `Discrete::run`): the road flat at zero and every state row below
-            // REST_BELOW.
-            let mut rest = zr[k] == 0.0 && z_next == 0.0;
-            if rest {
-                for (xg, bits) in x.iter().zip(&sim.state_bits) {
-                    rest &= _mm256_movemask_pd(below(*xg, rest_below)) & bits == *bits;
-                }
-            }
-            let v = _mm256_set1_pd((z_next - zr[k]) * sim.inv_dt);
-            for ((xg, a), gamma) in x.iter_mut().zip(&acc).zip(&sim.gamma) {
-                let next = _mm256_add_pd(*a, _mm256_mul_pd(load(gamma), v));
-                *xg = if rest {
-                    _mm256_setzero_pd()
-                } else {
-                    _mm256_andnot_pd(below(next, tiny), next)
-                };
-            }
-        }
-        for signal in out.iter_mut() {
-            // Every sample 0 … len−1 was written above (the loop breaks after writing the last).
-            signal.set_len(len);
-        }
-        WK.then_some(moments)
-    }
-
-    /// The pass for order `N` in `G` lane groups, if `d` and `wk` fit it.
-    ///
-    /// Safety: the CPU must have AVX2.
-    unsafe fn go<const N: usize, const G: usize>(
-        d: &Discrete,
-        wk: Option<&WkFilter>,
-        zr: &[f64],
-        from: usize,
-        trace: &mut Trace,
-    ) -> Option<Option<Moments>> {
-        let sim = SimLanes::<N, G>::new(d)?;
-        let lanes = match wk {
-            Some(f) => Some(WkLanes::new(f)?),
-            None => None,
-        };
-        let out = &mut trace.signals;
-        // SAFETY: the caller guarantees AVX2, the one feature `pass` enables.
-        Some(unsafe {
-            match &lanes {
-                Some(f) => pass::<N, G, true>(&sim, Some(f), zr, from, out),
-                None => pass::<N, G, false>(&sim, None, zr, from, out),
-            }
-        })
-    }
-
-    pub(super) fn run(
-        d: &Discrete,
-        wk: Option<&WkFilter>,
-        zr: &[f64],
-        from: usize,
-        trace: &mut Trace,
-    ) -> Option<Option<Moments>> {
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            return None;
-        }
-        // SAFETY: AVX2 was detected above.
-        unsafe {
-            match d.n {
-                5 => go::<5, 3>(d, wk, zr, from, trace),
-                6 => go::<6, 3>(d, wk, zr, from, trace),
-                7 => go::<7, 3>(d, wk, zr, from, trace),
-                8 => go::<8, 3>(d, wk, zr, from, trace),
-                9 => go::<9, 4>(d, wk, zr, from, trace),
-                _ => None,
-            }
-        }
-    }
-}
+mod avx;
+#[cfg(target_arch = "x86_64")]
+mod blocks;
 
 #[cfg(test)]
 mod tests {
@@ -518,6 +264,75 @@ mod tests {
                 check(&d, &wk, &zr, &format!("{p:?}, order {}", d.n));
             }
         }
+    }
+
+    /// A run without traces gives what the trace gives, to the bit: the step figures of the paper's
+    /// outputs, the working space, the tyre deflection and the weighted moments, for every preset
+    /// and every order, from several first samples and with several bands.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn the_figures_without_a_trace_are_those_of_the_trace() {
+        use crate::core::metrics::{max_abs, step_metrics};
+        let mut cases: Vec<Scenario> = Preset::ALL.iter().map(|p| p.scenario()).collect();
+        for (travel_kd, travel_ki, dt, kind) in [
+            (1e3, 1.27e4, 2e-3, RoadKind::Step),
+            (0.0, 1.27e4, 1e-2, RoadKind::Bump),
+            (1e3, 0.0, 1e-4, RoadKind::Iso8608),
+        ] {
+            let mut s = Scenario {
+                dt,
+                duration: 2.0,
+                ..Scenario::default()
+            };
+            s.road.kind = kind;
+            s.pid.travel.kd = travel_kd;
+            s.pid.travel.ki = travel_ki;
+            cases.push(s);
+        }
+        let mut seen = 0;
+        // One set of buffers for every run, as in a job.
+        let mut scratch = avx::Scratch::default();
+        for s in &cases {
+            let zr = road::samples(s);
+            let wk = WkFilter::new(s.dt).expect("dt");
+            let dt = s.dt;
+            let t: Vec<f64> = (0..zr.len()).map(|k| road::sample_time(k, dt)).collect();
+            for d in discretes(s) {
+                let scalar = d.run_scalar(&zr);
+                for from in [0, 1, zr.len() / 3, zr.len() - 64, zr.len() - 1] {
+                    for band in [0.02, 0.0] {
+                        let time = |k| road::sample_time(k, dt);
+                        let lean = avx::figures(&d, &wk, &zr, from, &time, band, &mut scratch);
+                        let Some(lean) = lean else {
+                            assert!(!avx2(), "no figures on AVX2, order {}", d.n);
+                            continue;
+                        };
+                        seen += 1;
+                        let t0 = t[from] + 0.5 * dt;
+                        for (o, got) in Output::PAPER.iter().zip(&lean.metrics) {
+                            let want = step_metrics(&t, scalar.get(*o), t0, band);
+                            assert_eq!(format!("{got:?}"), format!("{want:?}"), "{o:?}, {from}");
+                            assert_eq!(got.peak.to_bits(), want.peak.to_bits());
+                        }
+                        let travel = max_abs(scalar.get(Output::Travel));
+                        assert_eq!(lean.working_space.to_bits(), travel.to_bits());
+                        let tyre = scalar.get(Output::TyreDefl);
+                        let got = &scratch.tyre_defl;
+                        assert!(got
+                            .iter()
+                            .zip(tyre)
+                            .all(|(a, b)| a.to_bits() == b.to_bits()));
+                        assert_eq!(got.len(), tyre.len());
+                        let accel = scalar.get(Output::BodyAccel);
+                        assert_eq!(lean.moments, weighted_moments(&wk, accel, from));
+                    }
+                }
+                // A disturbance at or after the end takes the trace.
+                let none = avx::figures(&d, &wk, &zr, zr.len(), &|k| k as f64, 0.02, &mut scratch);
+                assert!(none.is_none());
+            }
+        }
+        assert!(seen > 0 || !avx2());
     }
 
     #[test]

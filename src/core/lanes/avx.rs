@@ -1,0 +1,591 @@
+//! The pass compiled for AVX2 (see the parent module).
+
+use std::arch::x86_64::{
+    __m256d, _mm256_add_pd, _mm256_andnot_pd, _mm256_castpd256_pd128, _mm256_cmp_pd,
+    _mm256_extractf128_pd, _mm256_loadu_pd, _mm256_max_pd, _mm256_min_pd, _mm256_movemask_pd,
+    _mm256_mul_pd, _mm256_permute4x64_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd,
+    _mm256_sub_pd, _mm_cvtsd_f64, _mm_unpackhi_pd, _CMP_LT_OQ,
+};
+
+use super::blocks::{self, Summary, BLOCK};
+use crate::core::comfort::{Moments, WkFilter};
+use crate::core::metrics::StepMetrics;
+use crate::core::simulate::{Discrete, Trace, REST_BELOW, TINY};
+use crate::core::Output;
+
+const L: usize = 4;
+
+/// A discretised loop of order `N` in `G` lanes of rows: the state rows but the road's
+/// (0 … N−2), then the five outputs; column j holds every row's coefficient of x[j].
+struct SimLanes<const N: usize, const G: usize> {
+    cols: [[[f64; L]; G]; N],
+    /// Γ in the state rows, 0 in the outputs'.
+    gamma: [[f64; L]; G],
+    /// Per lane group, the state rows' lanes as the bits of a movemask.
+    state_bits: [i32; G],
+    inv_dt: f64,
+}
+
+impl<const N: usize, const G: usize> SimLanes<N, G> {
+    fn new(d: &Discrete) -> Option<Self> {
+        let sizes = d.phi.len() == N * N && d.gamma.len() == N && d.c.len() == 5 * N;
+        if d.n != N || !sizes || N + 4 > G * L {
+            return None;
+        }
+        let mut cols = [[[0.0; L]; G]; N];
+        for (j, col) in cols.iter_mut().enumerate() {
+            for r in 0..N + 4 {
+                col[r / L][r % L] = if r + 1 < N {
+                    d.phi[r * N + j]
+                } else {
+                    d.c[(r + 1 - N) * N + j]
+                };
+            }
+        }
+        let mut gamma = [[0.0; L]; G];
+        let mut state_bits = [0; G];
+        for r in 0..N - 1 {
+            gamma[r / L][r % L] = d.gamma[r];
+            state_bits[r / L] |= 1 << (r % L);
+        }
+        Some(SimLanes {
+            cols,
+            gamma,
+            state_bits,
+            inv_dt: 1.0 / d.dt,
+        })
+    }
+}
+
+/// The Wk cascade (8 states and the input state) in two lanes of rows; column 8 is the input
+/// state's.
+struct WkLanes {
+    cols: [[[f64; L]; 2]; 9],
+    gamma: [[f64; L]; 2],
+    /// The output row's coefficients of rows 4–7 (rows 0–3 have none), and of the input state.
+    c_hi: [f64; L],
+    c_input: f64,
+    inv_dt: f64,
+}
+
+impl WkLanes {
+    fn new(wk: &WkFilter) -> Option<WkLanes> {
+        let (phi, gamma, c) = wk.cascade()?;
+        let mut lanes = WkLanes {
+            cols: [[[0.0; L]; 2]; 9],
+            gamma: [[0.0; L]; 2],
+            c_hi: [0.0; L],
+            c_input: c[8],
+            inv_dt: 1.0 / wk.dt(),
+        };
+        for (j, col) in lanes.cols.iter_mut().enumerate() {
+            for r in 0..8 {
+                col[r / L][r % L] = phi[r * 9 + j];
+            }
+        }
+        for (r, g) in gamma[..8].iter().enumerate() {
+            lanes.gamma[r / L][r % L] = *g;
+        }
+        lanes.c_hi.copy_from_slice(&c[4..8]);
+        Some(lanes)
+    }
+}
+
+/// The lanes of `a` whose magnitude is below `limit`, as a mask.
+#[inline(always)]
+unsafe fn below(a: __m256d, limit: __m256d) -> __m256d {
+    let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), a);
+    _mm256_cmp_pd::<_CMP_LT_OQ>(abs, limit)
+}
+
+/// Lane `l` of `v` in every lane.
+#[inline(always)]
+unsafe fn spread(v: __m256d, l: usize) -> __m256d {
+    match l {
+        0 => _mm256_permute4x64_pd::<0x00>(v),
+        1 => _mm256_permute4x64_pd::<0x55>(v),
+        2 => _mm256_permute4x64_pd::<0xAA>(v),
+        _ => _mm256_permute4x64_pd::<0xFF>(v),
+    }
+}
+
+/// Lane `l` of `v`.
+#[inline(always)]
+unsafe fn get(v: __m256d, l: usize) -> f64 {
+    let half = if l < 2 {
+        _mm256_castpd256_pd128(v)
+    } else {
+        _mm256_extractf128_pd::<1>(v)
+    };
+    if l % 2 == 0 {
+        _mm_cvtsd_f64(half)
+    } else {
+        _mm_cvtsd_f64(_mm_unpackhi_pd(half, half))
+    }
+}
+
+#[inline(always)]
+unsafe fn load(p: &[f64; L]) -> __m256d {
+    _mm256_loadu_pd(p.as_ptr())
+}
+
+/// The filter's state: rows 0–3 and 4–7, and the input state.
+struct WkState {
+    lo: __m256d,
+    hi: __m256d,
+    input: f64,
+}
+
+impl WkState {
+    /// The weighted output: Σ c[j]·w[j] over j = 4 … 7 from 0.0, then the input's term (as
+    /// `WkFilter::each`).
+    #[inline(always)]
+    unsafe fn output(&self, f: &WkLanes) -> f64 {
+        let terms = _mm256_mul_pd(load(&f.c_hi), self.hi);
+        let mut y = 0.0;
+        for l in 0..L {
+            y += get(terms, l);
+        }
+        y + f.c_input * self.input
+    }
+
+    /// One step from input `u0` to `u1`. Each row sums its terms from 0.0 over the columns in
+    /// order, then the input state's and the slope's, and a value below 1e-285 is flushed (as
+    /// `WkFilter::each`). Rows 0–3 end by column 4, and the columns they would skip hold exact
+    /// zeros, whose terms (zeros) change no bit of a finite sum.
+    #[inline(always)]
+    unsafe fn step(&mut self, f: &WkLanes, u0: f64, u1: f64) {
+        let v = _mm256_set1_pd((u1 - u0) * f.inv_dt);
+        let mut lo = _mm256_setzero_pd();
+        let mut hi = _mm256_setzero_pd();
+        for j in 0..4 {
+            let b = spread(self.lo, j);
+            lo = _mm256_add_pd(lo, _mm256_mul_pd(load(&f.cols[j][0]), b));
+            hi = _mm256_add_pd(hi, _mm256_mul_pd(load(&f.cols[j][1]), b));
+        }
+        for j in 4..8 {
+            let b = spread(self.hi, j - 4);
+            hi = _mm256_add_pd(hi, _mm256_mul_pd(load(&f.cols[j][1]), b));
+        }
+        let b = _mm256_set1_pd(self.input);
+        let tiny = _mm256_set1_pd(TINY);
+        let mut rows = [lo, hi];
+        for (g, a) in rows.iter_mut().enumerate() {
+            let with_input = _mm256_add_pd(*a, _mm256_mul_pd(load(&f.cols[8][g]), b));
+            let value = _mm256_add_pd(with_input, _mm256_mul_pd(load(&f.gamma[g]), v));
+            *a = _mm256_andnot_pd(below(value, tiny), value);
+        }
+        [self.lo, self.hi] = rows;
+        self.input = u1;
+    }
+}
+
+/// What the pass does with each step: it is given the state at step k (before the step's rows are
+/// formed) and the rows, the next state's before Γ and the five outputs'.
+trait Sink<const G: usize> {
+    /// Safety: the CPU must have AVX2.
+    unsafe fn step(&mut self, k: usize, x: &[__m256d; G], rows: &[__m256d; G]);
+}
+
+/// The five outputs into the signals of a trace.
+struct Signals<'a, const N: usize> {
+    out: &'a mut [Vec<f64>; 5],
+}
+
+impl<'a, const N: usize> Signals<'a, N> {
+    fn new(out: &'a mut [Vec<f64>; 5], len: usize) -> Self {
+        for signal in out.iter_mut() {
+            signal.clear();
+            signal.reserve(len);
+        }
+        Signals { out }
+    }
+
+    /// Safety: every sample 0 … len−1 must have been written by `step`.
+    unsafe fn finish(self, len: usize) {
+        for signal in self.out.iter_mut() {
+            signal.set_len(len);
+        }
+    }
+}
+
+impl<const N: usize, const G: usize> Sink<G> for Signals<'_, N> {
+    #[inline(always)]
+    unsafe fn step(&mut self, k: usize, _: &[__m256d; G], rows: &[__m256d; G]) {
+        for (o, signal) in self.out.iter_mut().enumerate() {
+            let r = N - 1 + o;
+            signal.spare_capacity_mut()[k].write(get(rows[r / L], r % L));
+        }
+    }
+}
+
+/// The pass itself (see the module docs) over the steps `steps`, from the state `x`; `wk` is `Some`
+/// when `WK` (and then `steps` starts at 0).
+///
+/// Safety: the CPU must have AVX2.
+#[target_feature(enable = "avx2")]
+unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
+    sim: &SimLanes<N, G>,
+    wk: Option<&WkLanes>,
+    zr: &[f64],
+    from: usize,
+    steps: std::ops::Range<usize>,
+    mut x: [__m256d; G],
+    sink: &mut S,
+) -> Option<Moments> {
+    let mut moments = Moments::default();
+    let mut filter = WkState {
+        lo: _mm256_setzero_pd(),
+        hi: _mm256_setzero_pd(),
+        input: 0.0,
+    };
+    let mut u_prev = 0.0;
+    let accel = N - 1 + Output::BodyAccel.index();
+    let (tiny, rest_below) = (_mm256_set1_pd(TINY), _mm256_set1_pd(REST_BELOW));
+    for k in steps {
+        // -0.0 is the identity of addition, as in `Iterator::sum`.
+        let mut acc = [_mm256_set1_pd(-0.0); G];
+        for j in 0..N {
+            let b = if j + 1 < N {
+                spread(x[j / L], j % L)
+            } else {
+                _mm256_set1_pd(zr[k])
+            };
+            for (a, p) in acc.iter_mut().zip(&sim.cols[j]) {
+                *a = _mm256_add_pd(*a, _mm256_mul_pd(load(p), b));
+            }
+        }
+        sink.step(k, &x, &acc);
+        if let (true, Some(f)) = (WK, wk) {
+            let u = get(acc[accel / L], accel % L);
+            if k == 0 {
+                filter.input = u;
+            } else {
+                filter.step(f, u_prev, u);
+            }
+            u_prev = u;
+            if k >= from {
+                moments.add(filter.output(f));
+            }
+        }
+        let Some(&z_next) = zr.get(k + 1) else {
+            break;
+        };
+        // At rest (see `Discrete::run`): the road flat at zero and every state row below
+        // REST_BELOW.
+        let mut rest = zr[k] == 0.0 && z_next == 0.0;
+        if rest {
+            for (xg, bits) in x.iter().zip(&sim.state_bits) {
+                rest &= _mm256_movemask_pd(below(*xg, rest_below)) & bits == *bits;
+            }
+        }
+        let v = _mm256_set1_pd((z_next - zr[k]) * sim.inv_dt);
+        for ((xg, a), gamma) in x.iter_mut().zip(&acc).zip(&sim.gamma) {
+            let next = _mm256_add_pd(*a, _mm256_mul_pd(load(gamma), v));
+            *xg = if rest {
+                _mm256_setzero_pd()
+            } else {
+                _mm256_andnot_pd(below(next, tiny), next)
+            };
+        }
+    }
+    WK.then_some(moments)
+}
+
+/// The pass for order `N` in `G` lane groups, if `d` and `wk` fit it.
+///
+/// Safety: the CPU must have AVX2.
+unsafe fn go<const N: usize, const G: usize>(
+    d: &Discrete,
+    wk: Option<&WkFilter>,
+    zr: &[f64],
+    from: usize,
+    trace: &mut Trace,
+) -> Option<Option<Moments>> {
+    let sim = SimLanes::<N, G>::new(d)?;
+    let lanes = match wk {
+        Some(f) => Some(WkLanes::new(f)?),
+        None => None,
+    };
+    let len = zr.len();
+    let mut out = Signals::<N>::new(&mut trace.signals, len);
+    let x = [_mm256_setzero_pd(); G];
+    // SAFETY: the caller guarantees AVX2, the one feature `pass` enables.
+    let moments = unsafe {
+        match &lanes {
+            Some(f) => pass::<N, G, true, _>(&sim, Some(f), zr, from, 0..len, x, &mut out),
+            None => pass::<N, G, false, _>(&sim, None, zr, from, 0..len, x, &mut out),
+        }
+    };
+    // SAFETY: the pass wrote every sample 0 … len−1 (it breaks after writing the last).
+    unsafe { out.finish(len) };
+    Some(moments)
+}
+
+/// Runs `f` with the pass's order and lane groups for `d`, when the CPU has AVX2 and the pass
+/// specialises that order.
+macro_rules! by_order {
+    ($d:expr, $f:ident ( $($arg:expr),* )) => {{
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return None;
+        }
+        // SAFETY: AVX2 was detected above.
+        unsafe {
+            match $d.n {
+                5 => $f::<5, 3>($($arg),*),
+                6 => $f::<6, 3>($($arg),*),
+                7 => $f::<7, 3>($($arg),*),
+                8 => $f::<8, 3>($($arg),*),
+                9 => $f::<9, 4>($($arg),*),
+                _ => None,
+            }
+        }
+    }};
+}
+
+pub(super) fn run(
+    d: &Discrete,
+    wk: Option<&WkFilter>,
+    zr: &[f64],
+    from: usize,
+    trace: &mut Trace,
+) -> Option<Option<Moments>> {
+    by_order!(d, go(d, wk, zr, from, trace))
+}
+
+/// What a run without traces keeps of one suspension ([`super::JobState::figures`]).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Lean {
+    /// The step figures of [`Output::PAPER`], in its order.
+    pub metrics: Vec<StepMetrics>,
+    /// The weighted moments from sample `from` on.
+    pub moments: Moments,
+    /// The largest |travel| over every sample (as `metrics::max_abs`).
+    pub working_space: f64,
+}
+
+/// The buffers of a run without traces, kept from one suspension to the next (first-touch page
+/// faults are a large part of its time).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Scratch {
+    /// The tyre deflection at every sample of the last suspension (the tyre load's two passes
+    /// need it).
+    pub tyre_defl: Vec<f64>,
+    /// Per block: the largest deviation, the least and the largest value, per output.
+    blocks: Vec<[[f64; 3]; 3]>,
+    /// Per block, the state at its start (the first G lane groups).
+    starts: Vec<[[f64; L]; 4]>,
+}
+
+/// The lane groups that hold the rows of [`Output::PAPER`] (rows N−1 … N+1): from `first::<N>()`,
+/// at most two.
+const fn first_group<const N: usize>() -> usize {
+    (N - 1) / L
+}
+const fn groups<const N: usize>() -> usize {
+    (N + 1) / L - (N - 1) / L + 1
+}
+
+/// The summaries of a run without traces: every sample's tyre deflection, the largest |travel|, and
+/// from sample `from` on, per block of [`BLOCK`] samples, the state at the block's start and the
+/// largest |y − y0|, the least and the largest y of each output of [`Output::PAPER`] (NaN never
+/// counts, as in `metrics`).
+struct Summaries<'a, const N: usize, const G: usize> {
+    from: usize,
+    last: usize,
+    travel: __m256d,
+    tyre_defl: &'a mut Vec<f64>,
+    y0: [__m256d; 2],
+    yf: [__m256d; 2],
+    dev: [__m256d; 2],
+    lo: [__m256d; 2],
+    hi: [__m256d; 2],
+    blocks: &'a mut Vec<[[f64; 3]; 3]>,
+    starts: &'a mut Vec<[[f64; L]; 4]>,
+}
+
+/// Lanes `r0 … r0+2` of the groups `v` (row r in group r / L, lane r % L).
+#[inline(always)]
+unsafe fn paper_lanes<const N: usize>(v: &[__m256d; 2]) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for (o, value) in out.iter_mut().enumerate() {
+        let r = N - 1 + o - first_group::<N>() * L;
+        *value = get(v[r / L], r % L);
+    }
+    out
+}
+
+impl<'a, const N: usize, const G: usize> Summaries<'a, N, G> {
+    unsafe fn new(len: usize, from: usize, scratch: &'a mut Scratch) -> Self {
+        let blocks = len.saturating_sub(from).div_ceil(BLOCK);
+        let Scratch {
+            tyre_defl,
+            blocks: summaries,
+            starts,
+        } = scratch;
+        tyre_defl.clear();
+        tyre_defl.reserve(len);
+        summaries.clear();
+        summaries.reserve(blocks);
+        starts.clear();
+        starts.reserve(blocks);
+        Summaries {
+            from,
+            last: len.saturating_sub(1),
+            travel: _mm256_setzero_pd(),
+            tyre_defl,
+            y0: [_mm256_setzero_pd(); 2],
+            yf: [_mm256_setzero_pd(); 2],
+            dev: [_mm256_setzero_pd(); 2],
+            lo: [_mm256_set1_pd(f64::INFINITY); 2],
+            hi: [_mm256_set1_pd(f64::NEG_INFINITY); 2],
+            blocks: summaries,
+            starts,
+        }
+    }
+}
+
+impl<const N: usize, const G: usize> Sink<G> for Summaries<'_, N, G> {
+    #[inline(always)]
+    unsafe fn step(&mut self, k: usize, x: &[__m256d; G], rows: &[__m256d; G]) {
+        let t = N - 1 + Output::Travel.index();
+        let abs = |v: __m256d| _mm256_andnot_pd(_mm256_set1_pd(-0.0), v);
+        // As `if d > m { d } else { m }`: MAXPD returns its second operand unless the first is larger.
+        self.travel = _mm256_max_pd(abs(rows[t / L]), self.travel);
+        let r = N - 1 + Output::TyreDefl.index();
+        self.tyre_defl.spare_capacity_mut()[k].write(get(rows[r / L], r % L));
+        if k < self.from {
+            return;
+        }
+        let g0 = first_group::<N>();
+        if k == self.from {
+            self.y0[..groups::<N>()].copy_from_slice(&rows[g0..g0 + groups::<N>()]);
+        }
+        if (k - self.from) % BLOCK == 0 {
+            let mut start = [[0.0; L]; 4];
+            for (s, v) in start.iter_mut().zip(x) {
+                _mm256_storeu_pd(s.as_mut_ptr(), *v);
+            }
+            self.starts.push(start);
+        }
+        for g in 0..groups::<N>() {
+            let y = rows[g0 + g];
+            self.dev[g] = _mm256_max_pd(abs(_mm256_sub_pd(y, self.y0[g])), self.dev[g]);
+            // MINPD likewise returns its second operand unless the first is smaller.
+            self.lo[g] = _mm256_min_pd(y, self.lo[g]);
+            self.hi[g] = _mm256_max_pd(y, self.hi[g]);
+        }
+        if k == self.last {
+            self.yf[..groups::<N>()].copy_from_slice(&rows[g0..g0 + groups::<N>()]);
+        }
+        if (k - self.from) % BLOCK == BLOCK - 1 || k == self.last {
+            self.blocks.push([
+                paper_lanes::<N>(&self.dev),
+                paper_lanes::<N>(&self.lo),
+                paper_lanes::<N>(&self.hi),
+            ]);
+            self.dev = [_mm256_setzero_pd(); 2];
+            self.lo = [_mm256_set1_pd(f64::INFINITY); 2];
+            self.hi = [_mm256_set1_pd(f64::NEG_INFINITY); 2];
+        }
+    }
+}
+
+/// The outputs of [`Output::PAPER`] over one block, re-simulated from the state at its start.
+struct Block<const N: usize> {
+    start: usize,
+    values: [Vec<f64>; 3],
+}
+
+impl<const N: usize, const G: usize> Sink<G> for Block<N> {
+    #[inline(always)]
+    unsafe fn step(&mut self, _: usize, _: &[__m256d; G], rows: &[__m256d; G]) {
+        for (o, values) in self.values.iter_mut().enumerate() {
+            let r = N - 1 + o;
+            values.push(get(rows[r / L], r % L));
+        }
+    }
+}
+
+/// The figures of a run without traces for order `N` (see [`Lean`]).
+///
+/// Safety: the CPU must have AVX2.
+unsafe fn lean<const N: usize, const G: usize>(
+    d: &Discrete,
+    wk: &WkFilter,
+    zr: &[f64],
+    from: usize,
+    time: &dyn Fn(usize) -> f64,
+    band: f64,
+    scratch: &mut Scratch,
+) -> Option<Lean> {
+    let sim = SimLanes::<N, G>::new(d)?;
+    let filter = WkLanes::new(wk)?;
+    let len = zr.len();
+    if from >= len {
+        return None;
+    }
+    let mut sums = Summaries::<N, G>::new(len, from, scratch);
+    let x = [_mm256_setzero_pd(); G];
+    // SAFETY: the caller guarantees AVX2.
+    let moments =
+        unsafe { pass::<N, G, true, _>(&sim, Some(&filter), zr, from, 0..len, x, &mut sums)? };
+    // SAFETY: the pass wrote every sample 0 … len−1.
+    unsafe { sums.tyre_defl.set_len(len) };
+    let (y0, yf) = (paper_lanes::<N>(&sums.y0), paper_lanes::<N>(&sums.yf));
+    // Blocks re-simulated so far (the peak, rise and settling of the three outputs are mostly in
+    // the same few).
+    let mut done: Vec<(usize, [Vec<f64>; 3])> = Vec::new();
+    let mut metrics = Vec::with_capacity(3);
+    for o in 0..3 {
+        let column = |i: usize| -> Vec<f64> { sums.blocks.iter().map(|b| b[i][o]).collect() };
+        let summary = Summary {
+            from,
+            len,
+            y0: y0[o],
+            yf: yf[o],
+            dev: &column(0),
+            lo: &column(1),
+            hi: &column(2),
+        };
+        let mut samples = |b: usize| -> Vec<f64> {
+            if let Some((_, v)) = done.iter().find(|(i, _)| *i == b) {
+                return v[o].clone();
+            }
+            let start = from + b * BLOCK;
+            let end = (start + BLOCK).min(len);
+            let mut x = [_mm256_setzero_pd(); G];
+            for (v, s) in x.iter_mut().zip(&sums.starts[b]) {
+                *v = load(s);
+            }
+            let mut block = Block::<N> {
+                start,
+                values: Default::default(),
+            };
+            // SAFETY: the caller guarantees AVX2.
+            unsafe { pass::<N, G, false, _>(&sim, None, zr, from, start..end, x, &mut block) };
+            debug_assert_eq!(block.start + block.values[o].len(), end);
+            let v = block.values[o].clone();
+            done.push((b, block.values));
+            v
+        };
+        metrics.push(blocks::step_metrics(&summary, time, band, &mut samples));
+    }
+    Some(Lean {
+        metrics,
+        moments,
+        working_space: get(sums.travel, (N - 1 + Output::Travel.index()) % L),
+    })
+}
+
+pub(super) fn figures(
+    d: &Discrete,
+    wk: &WkFilter,
+    zr: &[f64],
+    from: usize,
+    time: &dyn Fn(usize) -> f64,
+    band: f64,
+    scratch: &mut Scratch,
+) -> Option<Lean> {
+    by_order!(d, lean(d, wk, zr, from, time, band, scratch))
+}
