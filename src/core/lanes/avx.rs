@@ -4,10 +4,10 @@ use std::arch::x86_64::{
     __m256d, _mm256_add_pd, _mm256_andnot_pd, _mm256_castpd256_pd128, _mm256_cmp_pd,
     _mm256_extractf128_pd, _mm256_loadu_pd, _mm256_max_pd, _mm256_min_pd, _mm256_movemask_pd,
     _mm256_mul_pd, _mm256_permute4x64_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd,
-    _mm256_sub_pd, _mm_cvtsd_f64, _mm_unpackhi_pd, _CMP_LT_OQ,
+    _mm_cvtsd_f64, _mm_unpackhi_pd, _CMP_LT_OQ,
 };
 
-use super::blocks::{self, Summary, BLOCK};
+use super::blocks::{self, Summary};
 use crate::core::comfort::{Moments, WkFilter};
 use crate::core::metrics::StepMetrics;
 use crate::core::simulate::{Discrete, Trace, REST_BELOW, TINY};
@@ -242,7 +242,28 @@ unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
     let mut u_prev = 0.0;
     let accel = N - 1 + Output::BodyAccel.index();
     let (tiny, rest_below) = (_mm256_set1_pd(TINY), _mm256_set1_pd(REST_BELOW));
+    // Quiet steps: from rest (a pass from step 0 starts there), while the road is +0.0 at a step and
+    // at the next, the state stays +0.0 and the rows are those of step 0, bit for bit (every term
+    // is a coefficient times +0.0, so every row is ±0 and the same each step). So is the filter:
+    // its input is the body acceleration of step 0, ±0, and its state and output stay +0.0 (each
+    // of their sums starts from +0.0 and adds ±0 terms). Steps 1 … quiet − 1 repeat step 0's rows.
+    let quiet = match steps.start {
+        0 => zr
+            .iter()
+            .position(|z| z.to_bits() != 0)
+            .unwrap_or(zr.len())
+            .saturating_sub(1),
+        _ => 0,
+    };
+    let mut rows0 = [_mm256_setzero_pd(); G];
     for k in steps {
+        if k > 0 && k < quiet {
+            sink.step(k, &x, &rows0);
+            if WK && k >= from {
+                moments.add(0.0);
+            }
+            continue;
+        }
         // -0.0 is the identity of addition, as in `Iterator::sum`.
         let mut acc = [_mm256_set1_pd(-0.0); G];
         for j in 0..N {
@@ -256,6 +277,9 @@ unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
             }
         }
         sink.step(k, &x, &acc);
+        if k == 0 {
+            rows0 = acc;
+        }
         if let (true, Some(f)) = (WK, wk) {
             let u = get(acc[accel / L], accel % L);
             if k == 0 {
@@ -371,8 +395,8 @@ pub(crate) struct Scratch {
     /// The tyre deflection at every sample of the last suspension (the tyre load's two passes
     /// need it).
     pub tyre_defl: Vec<f64>,
-    /// Per block: the largest deviation, the least and the largest value, per output.
-    blocks: Vec<[[f64; 3]; 3]>,
+    /// Per block: the least and the largest value, per output.
+    blocks: Vec<[[f64; 3]; 2]>,
     /// Per block, the state at its start (the first G lane groups).
     starts: Vec<[[f64; L]; 4]>,
 }
@@ -387,20 +411,20 @@ const fn groups<const N: usize>() -> usize {
 }
 
 /// The summaries of a run without traces: every sample's tyre deflection, the largest |travel|, and
-/// from sample `from` on, per block of [`BLOCK`] samples, the state at the block's start and the
-/// largest |y − y0|, the least and the largest y of each output of [`Output::PAPER`] (NaN never
-/// counts, as in `metrics`).
+/// from sample `from` on, per block of [`blocks::block_size`] samples, the state at the block's start and the
+/// least and the largest y of each output of [`Output::PAPER`] (NaN never counts, as in `metrics`).
 struct Summaries<'a, const N: usize, const G: usize> {
     from: usize,
     last: usize,
+    /// The block size less one (a power of two less one).
+    mask: usize,
     travel: __m256d,
     tyre_defl: &'a mut Vec<f64>,
     y0: [__m256d; 2],
     yf: [__m256d; 2],
-    dev: [__m256d; 2],
     lo: [__m256d; 2],
     hi: [__m256d; 2],
-    blocks: &'a mut Vec<[[f64; 3]; 3]>,
+    blocks: &'a mut Vec<[[f64; 3]; 2]>,
     starts: &'a mut Vec<[[f64; L]; 4]>,
 }
 
@@ -417,7 +441,8 @@ unsafe fn paper_lanes<const N: usize>(v: &[__m256d; 2]) -> [f64; 3] {
 
 impl<'a, const N: usize, const G: usize> Summaries<'a, N, G> {
     unsafe fn new(len: usize, from: usize, scratch: &'a mut Scratch) -> Self {
-        let blocks = len.saturating_sub(from).div_ceil(BLOCK);
+        let size = blocks::block_size(len.saturating_sub(from));
+        let blocks = len.saturating_sub(from).div_ceil(size);
         let Scratch {
             tyre_defl,
             blocks: summaries,
@@ -432,11 +457,11 @@ impl<'a, const N: usize, const G: usize> Summaries<'a, N, G> {
         Summaries {
             from,
             last: len.saturating_sub(1),
+            mask: size - 1,
             travel: _mm256_setzero_pd(),
             tyre_defl,
             y0: [_mm256_setzero_pd(); 2],
             yf: [_mm256_setzero_pd(); 2],
-            dev: [_mm256_setzero_pd(); 2],
             lo: [_mm256_set1_pd(f64::INFINITY); 2],
             hi: [_mm256_set1_pd(f64::NEG_INFINITY); 2],
             blocks: summaries,
@@ -461,7 +486,7 @@ impl<const N: usize, const G: usize> Sink<G> for Summaries<'_, N, G> {
         if k == self.from {
             self.y0[..groups::<N>()].copy_from_slice(&rows[g0..g0 + groups::<N>()]);
         }
-        if (k - self.from) % BLOCK == 0 {
+        if (k - self.from) & self.mask == 0 {
             let mut start = [[0.0; L]; 4];
             for (s, v) in start.iter_mut().zip(x) {
                 _mm256_storeu_pd(s.as_mut_ptr(), *v);
@@ -470,21 +495,17 @@ impl<const N: usize, const G: usize> Sink<G> for Summaries<'_, N, G> {
         }
         for g in 0..groups::<N>() {
             let y = rows[g0 + g];
-            self.dev[g] = _mm256_max_pd(abs(_mm256_sub_pd(y, self.y0[g])), self.dev[g]);
-            // MINPD likewise returns its second operand unless the first is smaller.
+            // MINPD returns its second operand unless the first is smaller, MAXPD unless it is
+            // larger: a NaN never counts.
             self.lo[g] = _mm256_min_pd(y, self.lo[g]);
             self.hi[g] = _mm256_max_pd(y, self.hi[g]);
         }
         if k == self.last {
             self.yf[..groups::<N>()].copy_from_slice(&rows[g0..g0 + groups::<N>()]);
         }
-        if (k - self.from) % BLOCK == BLOCK - 1 || k == self.last {
-            self.blocks.push([
-                paper_lanes::<N>(&self.dev),
-                paper_lanes::<N>(&self.lo),
-                paper_lanes::<N>(&self.hi),
-            ]);
-            self.dev = [_mm256_setzero_pd(); 2];
+        if (k - self.from) & self.mask == self.mask || k == self.last {
+            self.blocks
+                .push([paper_lanes::<N>(&self.lo), paper_lanes::<N>(&self.hi)]);
             self.lo = [_mm256_set1_pd(f64::INFINITY); 2];
             self.hi = [_mm256_set1_pd(f64::NEG_INFINITY); 2];
         }
@@ -539,28 +560,29 @@ unsafe fn lean<const N: usize, const G: usize>(
     let mut metrics = Vec::with_capacity(3);
     for o in 0..3 {
         let column = |i: usize| -> Vec<f64> { sums.blocks.iter().map(|b| b[i][o]).collect() };
+        let size = sums.mask + 1;
         let summary = Summary {
             from,
             len,
+            size,
             y0: y0[o],
             yf: yf[o],
-            dev: &column(0),
-            lo: &column(1),
-            hi: &column(2),
+            lo: &column(0),
+            hi: &column(1),
         };
         let mut samples = |b: usize| -> Vec<f64> {
             if let Some((_, v)) = done.iter().find(|(i, _)| *i == b) {
                 return v[o].clone();
             }
-            let start = from + b * BLOCK;
-            let end = (start + BLOCK).min(len);
+            let start = from + b * size;
+            let end = (start + size).min(len);
             let mut x = [_mm256_setzero_pd(); G];
             for (v, s) in x.iter_mut().zip(&sums.starts[b]) {
                 *v = load(s);
             }
             let mut block = Block::<N> {
                 start,
-                values: Default::default(),
+                values: std::array::from_fn(|_| Vec::with_capacity(end - start)),
             };
             // SAFETY: the caller guarantees AVX2.
             unsafe { pass::<N, G, false, _>(&sim, None, zr, from, start..end, x, &mut block) };

@@ -1,28 +1,38 @@
 //! The step figures of [`crate::core::metrics::step_metrics`] from summaries of blocks of samples,
-//! so that a run without traces stores none: per block, the largest |y − y0|, the least and the
-//! largest y (a NaN never counts), and any block's samples again on request (the pass re-simulates
-//! a block from the state at its start, to the bit).
+//! so that a run without traces stores none: per block, the least and the largest y (a NaN never
+//! counts), and any block's samples again on request (the pass re-simulates a block from the state
+//! at its start, to the bit).
 //!
 //! Each figure is found as `step_metrics` finds it, sample by sample, but only in the blocks whose
-//! summary allows a hit: a block whose largest deviation is below a threshold has no sample above it,
-//! and since rounding is monotonic, |y − r| over a block is largest at its least or its largest y.
-//! A block that passes the test but holds no hit is passed over, so the result is the same whatever
-//! the summaries let through.
+//! summary allows a hit. Rounding is monotonic, so y − r over a block lies between its values at the
+//! least and the largest y, and |y − r| is largest at one of them: a block's largest |y − y0| is
+//! exact, and a block whose largest |y − r| is within a threshold has no sample beyond it. A block
+//! that passes the test but holds no hit is passed over, so the result is the same whatever the
+//! summaries let through.
 
 use crate::core::metrics::StepMetrics;
 
-/// Samples per block.
-pub(crate) const BLOCK: usize = 64;
+/// Samples per block for a run of `samples` samples from the disturbance on, a power of two: a block's
+/// summary costs its memory's first touch, and a block looked at again its re-simulation, and 32
+/// balances them for a short run, 64 for a long one.
+pub(crate) fn block_size(samples: usize) -> usize {
+    if samples <= 1 << 14 {
+        32
+    } else {
+        64
+    }
+}
 
 /// One output's summaries, from sample `from` (y0's) to `len − 1` (yf's).
 pub(crate) struct Summary<'a> {
     pub from: usize,
     pub len: usize,
+    /// Samples per block ([`block_size`]).
+    pub size: usize,
     pub y0: f64,
     pub yf: f64,
-    /// Per block of [`BLOCK`] samples from `from` on: the largest |y − y0| (0 for none), the least y
-    /// (+∞ for none) and the largest (−∞ for none).
-    pub dev: &'a [f64],
+    /// Per block of `size` samples from `from` on: the least y (+∞ for none) and the largest (−∞
+    /// for none).
     pub lo: &'a [f64],
     pub hi: &'a [f64],
 }
@@ -43,14 +53,23 @@ pub(crate) fn step_metrics(
         settling_time: None,
         step_like: false,
     };
-    let max_dev = s.dev.iter().fold(0.0, |m, &d| if d > m { d } else { m });
+    // The largest |y − y0| of each block, at its least or largest y (0 for a block of NaNs); a NaN
+    // deviation never counts.
+    let larger = |m: f64, d: f64| if d > m { d } else { m };
+    let dev: Vec<f64> = (0..s.lo.len())
+        .map(|b| match s.lo[b] <= s.hi[b] {
+            true => larger(larger(0.0, (s.lo[b] - y0).abs()), (s.hi[b] - y0).abs()),
+            false => 0.0,
+        })
+        .collect();
+    let max_dev = dev.iter().fold(0.0, |m, &d| larger(m, d));
     if max_dev.is_nan() || max_dev <= 0.0 || !max_dev.is_finite() {
         return none;
     }
-    let start = |b: usize| s.from + b * BLOCK;
+    let start = |b: usize| s.from + b * s.size;
     // The first sample at the largest deviation, and its value.
     let mut peak = None;
-    for b in (0..s.dev.len()).filter(|&b| s.dev[b] == max_dev) {
+    for b in (0..dev.len()).filter(|&b| dev[b] == max_dev) {
         let y = samples(b);
         if let Some(l) = y.iter().position(|v| (v - y0).abs() == max_dev) {
             peak = Some((start(b) + l, y[l]));
@@ -69,7 +88,7 @@ pub(crate) fn step_metrics(
         (y0, max_dev)
     };
     let mut rise_time = None;
-    for b in (0..s.dev.len()).filter(|&b| s.dev[b] >= 0.9 * scale) {
+    for b in (0..dev.len()).filter(|&b| dev[b] >= 0.9 * scale) {
         if let Some(l) = samples(b)
             .iter()
             .position(|v| (v - y0).abs() >= 0.9 * scale)
@@ -80,7 +99,7 @@ pub(crate) fn step_metrics(
     }
     let out = |v: f64| (v - reference).abs() > band * scale;
     let mut last_out = None;
-    for b in (0..s.dev.len())
+    for b in (0..dev.len())
         .rev()
         .filter(|&b| out(s.lo[b]) || out(s.hi[b]))
     {
@@ -110,27 +129,23 @@ mod tests {
     use crate::numeric::rng::Rng;
 
     /// The summaries of `y` from `from` on, as the pass takes them (NaN never counts).
-    fn summarise(y: &[f64], from: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-        let y0 = y[from];
-        let (mut dev, mut lo, mut hi) = (Vec::new(), Vec::new(), Vec::new());
-        for block in y[from..].chunks(BLOCK) {
-            let (mut d, mut l, mut h) = (0.0f64, f64::INFINITY, f64::NEG_INFINITY);
+    fn summarise(y: &[f64], from: usize, size: usize) -> (Vec<f64>, Vec<f64>) {
+        let (mut lo, mut hi) = (Vec::new(), Vec::new());
+        for block in y[from..].chunks(size) {
+            let (mut l, mut h) = (f64::INFINITY, f64::NEG_INFINITY);
             for &v in block {
-                let e = (v - y0).abs();
-                d = if e > d { e } else { d };
                 l = if v < l { v } else { l };
                 h = if v > h { v } else { h };
             }
-            dev.push(d);
             lo.push(l);
             hi.push(h);
         }
-        (dev, lo, hi)
+        (lo, hi)
     }
 
     fn signal(rng: &mut Rng, case: usize) -> Vec<f64> {
         let len = [1, 2, 3, 63, 64, 65, 200, 1001][case % 8];
-        let kind = (case / 8) % 9;
+        let kind = (case / 8) % 10;
         let final_value = [0.0, 1.0, -0.3, 1e-310][case % 4];
         (0..len)
             .map(|k| {
@@ -147,6 +162,7 @@ mod tests {
                     6 => v * 1e300,
                     7 if k > len / 3 => final_value,
                     8 if k % 2 == 0 => f64::NAN,
+                    9 if k % 11 == 1 => [f64::INFINITY, f64::NEG_INFINITY][k % 2],
                     _ => v,
                 }
             })
@@ -171,27 +187,28 @@ mod tests {
     fn the_blocks_give_the_figures_of_the_whole_signal() {
         let mut rng = Rng::new(5);
         let mut looked = 0;
-        for case in 0..720 {
+        for case in 0..800 {
             let y = signal(&mut rng, case);
             let dt = [1e-3, 0.1, 1.0 / 3.0][case % 3];
             let t: Vec<f64> = (0..y.len()).map(|k| k as f64 * dt).collect();
             for start in [0.0, 0.05, 0.5, 1e9] {
                 let from = metrics::index_before(&t, start);
-                let (dev, lo, hi) = summarise(&y, from);
+                let size = [1, 4, 32, 64][case % 4];
+                let (lo, hi) = summarise(&y, from, size);
                 let s = Summary {
                     from,
                     len: y.len(),
+                    size,
                     y0: y[from],
                     yf: y[y.len() - 1],
-                    dev: &dev,
                     lo: &lo,
                     hi: &hi,
                 };
                 for band in [0.02, 0.0, 0.5] {
                     let mut samples = |b: usize| {
                         looked += 1;
-                        let a = from + b * BLOCK;
-                        y[a..(a + BLOCK).min(y.len())].to_vec()
+                        let a = from + b * size;
+                        y[a..(a + size).min(y.len())].to_vec()
                     };
                     let got = step_metrics(&s, &|k| t[k], band, &mut samples);
                     let want = metrics::step_metrics(&t, &y, start, band);

@@ -378,6 +378,20 @@ mod tests {
             check(&d, &wk, &huge, &format!("huge, order {}", d.n));
             check(&d, &wk, &[], &format!("empty, order {}", d.n));
             check(&d, &wk, &[0.3], &format!("one sample, order {}", d.n));
+            // Quiet steps (a road of +0.0 from rest) end at a -0.0, a subnormal or the last sample.
+            for lead in [-0.0, 5e-324, 0.0] {
+                let mut zr = road::samples(&s);
+                zr[..700].fill(0.0);
+                zr[650] = lead;
+                check(&d, &wk, &zr, &format!("lead {lead:e}, order {}", d.n));
+                check(&d, &wk, &[0.0; 40], &format!("all +0.0, order {}", d.n));
+                check(
+                    &d,
+                    &wk,
+                    &[-0.0, 0.0, 0.0],
+                    &format!("-0.0 first, order {}", d.n),
+                );
+            }
         }
     }
 
