@@ -1,8 +1,9 @@
 //! The per-step cost of each stage of one whole analysis (BENCHMARKS.md, "Fifth pass"), in process:
 //! `cargo build --release --example stage_cost && target/release/examples/stage_cost 60 20` (the
 //! paper's case over 60 s, best of 20 rounds). Prints ns per sample and suspension for the simulation
-//! alone, the comfort figures alone, the step figures of the five outputs, and the whole
-//! `Analysis::run` (which fuses the first two where it can); `STAGE_EACH=1` adds each loop alone.
+//! alone, the comfort figures alone, the step figures of the five outputs, the whole
+//! `Analysis::run` (which fuses the first two where it can) and `Analysis::figures` (what `sprung
+//! metrics` runs: no traces); `STAGE_EACH=1` adds each loop alone.
 //! glibc gives freed memory back to the kernel, so that each round faults its pages in again (about
 //! 2.5 µs a page on this guest); to leave that out, run with
 //! `GLIBC_TUNABLES=glibc.malloc.trim_threshold=1000000000:glibc.malloc.mmap_threshold=1000000000`.
@@ -78,13 +79,18 @@ fn main() {
     let whole = best(rounds, || {
         black_box(Analysis::run(black_box(&s)).expect("analysis"));
     });
+    let lean = best(rounds, || {
+        black_box(Analysis::figures(black_box(&s)).expect("figures"));
+    });
     println!(
-        "{} samples: simulate {:.1}, comfort {:.1}, step figures (5 outputs) {:.1}, whole analysis {:.1} ns per sample and suspension ({:.3} ms)",
+        "{} samples: simulate {:.1}, comfort {:.1}, step figures (5 outputs) {:.1}, whole analysis {:.1} ns per sample and suspension ({:.3} ms), without traces {:.1} ({:.3} ms)",
         zr.len(),
         per(sim),
         per(comfort),
         per(figures),
         per(whole),
-        whole * 1e3
+        whole * 1e3,
+        per(lean),
+        lean * 1e3
     );
 }

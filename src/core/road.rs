@@ -141,16 +141,7 @@ pub const RESEED: usize = 1024;
 /// The deterministic part of the road at time t.
 pub fn profile(road: &Road, t: f64) -> f64 {
     match road.kind {
-        RoadKind::Bump => {
-            let period = road.length / (road.speed_kmh / 3.6);
-            let tau = t - road.start;
-            // A bump so short that its period underflows to 0 is no bump (and 0/0 would be NaN).
-            if period > 0.0 && (0.0..=period).contains(&tau) {
-                0.5 * road.height * (1.0 - libm::cos(2.0 * std::f64::consts::PI * tau / period))
-            } else {
-                0.0
-            }
-        }
+        RoadKind::Bump => bump(road, bump_period(road), t),
         RoadKind::Step => {
             if t >= road.start {
                 road.height
@@ -159,6 +150,24 @@ pub fn profile(road: &Road, t: f64) -> f64 {
             }
         }
         RoadKind::Iso8608 => iso8608_profile(road, t),
+    }
+}
+
+/// The bump's duration, s.
+#[inline(always)]
+fn bump_period(road: &Road) -> f64 {
+    road.length / (road.speed_kmh / 3.6)
+}
+
+/// The bump of duration `period` at time `t`.
+#[inline(always)]
+fn bump(road: &Road, period: f64, t: f64) -> f64 {
+    let tau = t - road.start;
+    // A bump so short that its period underflows to 0 is no bump (and 0/0 would be NaN).
+    if period > 0.0 && (0.0..=period).contains(&tau) {
+        0.5 * road.height * (1.0 - libm::cos(2.0 * std::f64::consts::PI * tau / period))
+    } else {
+        0.0
     }
 }
 
@@ -205,7 +214,15 @@ pub fn samples(s: &Scenario) -> Vec<f64> {
 
 /// The samples of a bump or step profile, one per time sample.
 fn profile_samples(s: &Scenario) -> impl Iterator<Item = f64> + '_ {
-    (0..s.steps() + 1).map(|k| profile(&s.road, sample_time(k, s.dt)))
+    // The bump's period once, not per sample (the same value).
+    let period = bump_period(&s.road);
+    (0..s.steps() + 1).map(move |k| {
+        let t = sample_time(k, s.dt);
+        match s.road.kind {
+            RoadKind::Bump => bump(&s.road, period, t),
+            _ => profile(&s.road, t),
+        }
+    })
 }
 
 /// [`samples`] in one shared allocation: a bump or step without noise is written straight into it,
@@ -224,6 +241,30 @@ pub fn shared_samples(s: &Scenario) -> std::sync::Arc<[f64]> {
 mod tests {
     use super::*;
     use crate::core::scenario::Noise;
+
+    /// The samples of a bump or a step are `profile` at each sample time, bit for bit (the samples
+    /// take the bump's period once), for short, long and vanishing bumps.
+    #[test]
+    fn the_samples_are_the_profile_at_each_time() {
+        for kind in [RoadKind::Bump, RoadKind::Step] {
+            for (length, speed_kmh) in [(5.0, 36.0), (0.3, 120.0), (80.0, 5.0), (1e-320, 200.0)] {
+                let mut s = Scenario::default();
+                s.road.kind = kind;
+                s.road.length = length;
+                s.road.speed_kmh = speed_kmh;
+                let got = samples(&s);
+                assert_eq!(got.len(), s.steps() + 1);
+                for (k, z) in got.iter().enumerate() {
+                    let want = profile(&s.road, sample_time(k, s.dt));
+                    assert_eq!(
+                        z.to_bits(),
+                        want.to_bits(),
+                        "{kind:?} {length} {speed_kmh} at {k}"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn the_shared_samples_are_the_samples() {

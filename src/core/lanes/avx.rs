@@ -183,7 +183,8 @@ impl WkState {
 /// What the pass does with each step: it is given the state at step k (before the step's rows are
 /// formed) and the rows, the next state's before Γ and the five outputs'.
 trait Sink<const G: usize> {
-    /// Safety: the CPU must have AVX2.
+    /// Safety: the CPU must have AVX2, and k must be below the number of samples the sink was
+    /// made for.
     unsafe fn step(&mut self, k: usize, x: &[__m256d; G], rows: &[__m256d; G]);
 }
 
@@ -219,51 +220,29 @@ impl<const N: usize, const G: usize> Sink<G> for Signals<'_, N> {
     }
 }
 
-/// The pass itself (see the module docs) over the steps `steps`, from the state `x`; `wk` is `Some`
-/// when `WK` (and then `steps` starts at 0).
-///
-/// Safety: the CPU must have AVX2.
-#[target_feature(enable = "avx2")]
-unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
-    sim: &SimLanes<N, G>,
-    wk: Option<&WkLanes>,
-    zr: &[f64],
-    from: usize,
-    steps: std::ops::Range<usize>,
-    mut x: [__m256d; G],
-    sink: &mut S,
-) -> Option<Moments> {
-    let mut moments = Moments::default();
-    let mut filter = WkState {
-        lo: _mm256_setzero_pd(),
-        hi: _mm256_setzero_pd(),
-        input: 0.0,
-    };
-    let mut u_prev = 0.0;
-    let accel = N - 1 + Output::BodyAccel.index();
-    let (tiny, rest_below) = (_mm256_set1_pd(TINY), _mm256_set1_pd(REST_BELOW));
-    // Quiet steps: from rest (a pass from step 0 starts there), while the road is +0.0 at a step and
-    // at the next, the state stays +0.0 and the rows are those of step 0, bit for bit (every term
-    // is a coefficient times +0.0, so every row is ±0 and the same each step). So is the filter:
-    // its input is the body acceleration of step 0, ±0, and its state and output stay +0.0 (each
-    // of their sums starts from +0.0 and adds ±0 terms). Steps 1 … quiet − 1 repeat step 0's rows.
-    let quiet = match steps.start {
-        0 => zr
-            .iter()
-            .position(|z| z.to_bits() != 0)
-            .unwrap_or(zr.len())
-            .saturating_sub(1),
-        _ => 0,
-    };
-    let mut rows0 = [_mm256_setzero_pd(); G];
-    for k in steps {
-        if k > 0 && k < quiet {
-            sink.step(k, &x, &rows0);
-            if WK && k >= from {
-                moments.add(0.0);
-            }
-            continue;
-        }
+/// The state of a pass: the loop's, the filter's and the moments so far.
+struct Run<const G: usize> {
+    x: [__m256d; G],
+    filter: WkState,
+    u_prev: f64,
+    moments: Moments,
+}
+
+impl<const G: usize> Run<G> {
+    /// Step k: its rows to the sink (and, with `WK`, the filter), then the next state. Returns the
+    /// rows, and whether a next step exists.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn advance<const N: usize, const WK: bool, S: Sink<G>>(
+        &mut self,
+        sim: &SimLanes<N, G>,
+        wk: Option<&WkLanes>,
+        zr: &[f64],
+        from: usize,
+        k: usize,
+        sink: &mut S,
+    ) -> ([__m256d; G], bool) {
+        let x = &mut self.x;
         // -0.0 is the identity of addition, as in `Iterator::sum`.
         let mut acc = [_mm256_set1_pd(-0.0); G];
         for j in 0..N {
@@ -276,34 +255,34 @@ unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
                 *a = _mm256_add_pd(*a, _mm256_mul_pd(load(p), b));
             }
         }
-        sink.step(k, &x, &acc);
-        if k == 0 {
-            rows0 = acc;
-        }
+        sink.step(k, x, &acc);
         if let (true, Some(f)) = (WK, wk) {
+            let accel = N - 1 + Output::BodyAccel.index();
             let u = get(acc[accel / L], accel % L);
             if k == 0 {
-                filter.input = u;
+                self.filter.input = u;
             } else {
-                filter.step(f, u_prev, u);
+                self.filter.step(f, self.u_prev, u);
             }
-            u_prev = u;
+            self.u_prev = u;
             if k >= from {
-                moments.add(filter.output(f));
+                self.moments.add(self.filter.output(f));
             }
         }
         let Some(&z_next) = zr.get(k + 1) else {
-            break;
+            return (acc, false);
         };
         // At rest (see `Discrete::run`): the road flat at zero and every state row below
         // REST_BELOW.
         let mut rest = zr[k] == 0.0 && z_next == 0.0;
         if rest {
+            let rest_below = _mm256_set1_pd(REST_BELOW);
             for (xg, bits) in x.iter().zip(&sim.state_bits) {
                 rest &= _mm256_movemask_pd(below(*xg, rest_below)) & bits == *bits;
             }
         }
         let v = _mm256_set1_pd((z_next - zr[k]) * sim.inv_dt);
+        let tiny = _mm256_set1_pd(TINY);
         for ((xg, a), gamma) in x.iter_mut().zip(&acc).zip(&sim.gamma) {
             let next = _mm256_add_pd(*a, _mm256_mul_pd(load(gamma), v));
             *xg = if rest {
@@ -312,8 +291,64 @@ unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
                 _mm256_andnot_pd(below(next, tiny), next)
             };
         }
+        (acc, true)
     }
-    WK.then_some(moments)
+}
+
+/// The pass itself (see the module docs) over the steps `steps`, from the state `x`; `wk` is `Some`
+/// when `WK` (and then `steps` starts at 0).
+///
+/// Safety: the CPU must have AVX2.
+#[target_feature(enable = "avx2")]
+unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
+    sim: &SimLanes<N, G>,
+    wk: Option<&WkLanes>,
+    zr: &[f64],
+    from: usize,
+    steps: std::ops::Range<usize>,
+    x: [__m256d; G],
+    sink: &mut S,
+) -> Option<Moments> {
+    let mut run = Run {
+        x,
+        filter: WkState {
+            lo: _mm256_setzero_pd(),
+            hi: _mm256_setzero_pd(),
+            input: 0.0,
+        },
+        u_prev: 0.0,
+        moments: Moments::default(),
+    };
+    let mut k = steps.start;
+    // Quiet steps: from rest (a pass from step 0 starts there), while the road is +0.0 at a step and
+    // at the next, the state stays +0.0 and the rows are those of step 0, bit for bit (every term
+    // is a coefficient times +0.0, so every row is ±0 and the same each step). So is the filter:
+    // its input is the body acceleration of step 0, ±0, and its state and output stay +0.0 (each
+    // of their sums starts from +0.0 and adds ±0 terms). Steps 1 … quiet − 1 repeat step 0's rows.
+    let quiet = match k {
+        0 => zr.iter().position(|z| z.to_bits() != 0).unwrap_or(zr.len()),
+        _ => 0,
+    }
+    .saturating_sub(1)
+    .min(steps.end);
+    if quiet > 1 {
+        let (rows, _) = run.advance::<N, WK, S>(sim, wk, zr, from, 0, sink);
+        for q in 1..quiet {
+            sink.step(q, &run.x, &rows);
+            if WK && q >= from {
+                run.moments.add(0.0);
+            }
+        }
+        k = quiet;
+    }
+    while k < steps.end {
+        let (_, more) = run.advance::<N, WK, S>(sim, wk, zr, from, k, sink);
+        if !more {
+            break;
+        }
+        k += 1;
+    }
+    WK.then_some(run.moments)
 }
 
 /// The pass for order `N` in `G` lane groups, if `d` and `wk` fit it.
@@ -478,7 +513,13 @@ impl<const N: usize, const G: usize> Sink<G> for Summaries<'_, N, G> {
         // As `if d > m { d } else { m }`: MAXPD returns its second operand unless the first is larger.
         self.travel = _mm256_max_pd(abs(rows[t / L]), self.travel);
         let r = N - 1 + Output::TyreDefl.index();
-        self.tyre_defl.spare_capacity_mut()[k].write(get(rows[r / L], r % L));
+        // SAFETY: `new` reserved room for every sample, and k is one (the trait's contract).
+        unsafe {
+            self.tyre_defl
+                .as_mut_ptr()
+                .add(k)
+                .write(get(rows[r / L], r % L))
+        };
         if k < self.from {
             return;
         }
