@@ -245,7 +245,7 @@ fn a_staged_update_equals_a_whole_one_and_commits_only_at_the_end() {
 
 /// `Analysis::figures` (what `sprung metrics` prints, without traces) gives the figures of
 /// `Analysis::run` to the bit, for every preset, step, bump and random roads, a sampled loop with a
-/// clipped actuator, a PID loop with more controller states, a disturbance at or after the last
+/// clipped actuator, a PID loop with more controller states, a disturbance near or after the last
 /// sample, a flat road, a road so high that the weighted moments overflow, other bands and steps,
 /// and 60 s.
 #[test]
@@ -289,16 +289,19 @@ fn the_figures_without_traces_equal_those_of_a_whole_run() {
             ..Scenario::default()
         });
     }
+    let mut compared = 0;
     for s in &cases {
         let Ok(whole) = Analysis::run(s) else {
             assert!(Analysis::figures(s).is_err(), "{s:?}");
             continue;
         };
+        compared += 1;
         let figures = Analysis::figures(s).unwrap();
         let want = Figures::of(&whole);
         assert_eq!(format!("{figures:?}"), format!("{want:?}"), "{s:?}");
         assert_eq!(figures, want, "{s:?}");
     }
+    assert_eq!(compared, cases.len(), "every case is a valid scenario");
 }
 
 /// The comfort figures that the simulation's pass computes on the way (the weighted moments) are those

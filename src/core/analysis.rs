@@ -76,9 +76,9 @@ impl Analysis {
     /// The figures of [`Analysis::run`] that `sprung metrics` prints ([`Figures`]), without the
     /// traces, the sample times, the random-road figures or the bound. On x86-64 (the build of
     /// `core::lanes`) a suspension's pass keeps summaries of blocks of samples and the tyre
-    /// deflection only ([`lanes::Lean`]), since first-touch page faults are a large part of a
-    /// one-off run's time; a sampled loop, the hardware figures and moments that overflow take the
-    /// trace, each suspension simulated into the buffers of the one before.
+    /// deflection only (`lanes::JobState::figures`), since first-touch page faults are a large part
+    /// of a one-off run's time; a sampled loop, the hardware figures and moments that overflow take
+    /// the trace, each suspension simulated into the buffers of the one before.
     pub fn figures(s: &Scenario) -> Result<Figures> {
         let mut engine = Engine::default();
         let mut job = engine.begin_with(s, true)?;
@@ -244,7 +244,7 @@ impl Engine {
     }
 
     /// [`Engine::begin`]; `lean` for a run of [`Analysis::figures`], which leaves out the sample
-    /// times, the random-road figures and the bound (and in which nothing is kept for later).
+    /// times, the random-road figures and the bound (placeholders, which the engine never keeps).
     fn begin_with(&mut self, s: &Scenario, lean: bool) -> Result<Job> {
         s.validate()?;
         let mut rec = Recomputed::default();
@@ -401,7 +401,9 @@ impl Engine {
             _ if lean => Err(not_computed("j_bound")),
             _ => crate::core::bound::j_bound(s),
         };
-        self.bound = Some((bound_key, bound.clone()));
+        if !lean {
+            self.bound = Some((bound_key, bound.clone()));
+        }
         Ok(Job {
             hardware: gains,
             hardware_figures: vec![None, None, None],
@@ -415,7 +417,8 @@ impl Engine {
             slots,
             wk,
             traces: vec![None, None, None],
-            lean: vec![None, None, None],
+            without_trace: vec![None, None, None],
+            lean,
             pass: lanes::JobState::new(lean),
             comforts: vec![None, None, None],
             results: Vec::with_capacity(3),
@@ -449,16 +452,16 @@ impl Engine {
                 _ => {
                     job.rec.simulated[stage] = true;
                     let slot = &job.slots[stage];
-                    job.lean[stage] = match (&slot.sampled, on) {
+                    job.without_trace[stage] = match (&slot.sampled, on) {
                         (None, false) => job.pass.figures(s, &slot.discrete, &job.wk, &job.zr),
                         _ => None,
                     };
-                    if job.t.len() != job.zr.len() && job.lean[stage].is_none() {
+                    if job.t.len() != job.zr.len() && job.without_trace[stage].is_none() {
                         // A run without traces that takes the trace after all needs the times.
                         job.t = sample_times(s);
                     }
                     match &slot.sampled {
-                        _ if job.lean[stage].is_some() => (Arc::default(), None),
+                        _ if job.without_trace[stage].is_some() => (Arc::default(), None),
                         Some(sm) => {
                             let (trace, figures) = sm.run(&job.zr);
                             (Arc::new(trace), Some(figures))
@@ -497,7 +500,7 @@ impl Engine {
             let which = Suspension::ALL[i];
             let previous = self.last.as_ref().map(|l| l.get(which));
             job.comforts[i] = match (previous, &job.traces[i]) {
-                _ if job.lean[i].is_some() => None,
+                _ if job.without_trace[i].is_some() => None,
                 (Some(p), _) if !job.rec.simulated[i] => Some(p.comfort),
                 (_, Some(trace)) => Some(comfort::assess_with(
                     &job.t,
@@ -513,7 +516,7 @@ impl Engine {
             let i = stage - 6;
             let which = Suspension::ALL[i];
             let trace = job.traces[i].take().unwrap_or_default();
-            let lean = job.lean[i].take();
+            let lean = job.without_trace[i].take();
             let comfort = match (&lean, job.comforts[i].take()) {
                 (Some((_, c)), _) => *c,
                 (None, Some(c)) => c,
@@ -523,7 +526,7 @@ impl Engine {
             };
             let previous = self.last.as_ref().map(|l| l.get(which));
             let metrics = match (previous, lean) {
-                (_, Some((metrics, _))) => metrics,
+                (_, Some((metrics, _))) => metrics.to_vec(),
                 (Some(p), None)
                     if !job.rec.simulated[i]
                         && p.metrics.len() == Output::ALL.len()
@@ -580,14 +583,19 @@ impl Engine {
             rec,
             bound,
             hardware,
+            lean,
             ..
         } = job;
-        self.lqr = Some((lqr_key, lqr.clone()));
-        self.road = Some((road_key, t.clone(), zr.clone()));
-        for (i, slot) in slots.into_iter().enumerate() {
-            self.loops[i] = Some(slot);
-        }
         self.recomputed = rec;
+        // A run without traces has no sample times and placeholders for the random-road figures:
+        // nothing of it may serve a later update.
+        if !lean {
+            self.lqr = Some((lqr_key, lqr.clone()));
+            self.road = Some((road_key, t.clone(), zr.clone()));
+            for (i, slot) in slots.into_iter().enumerate() {
+                self.loops[i] = Some(slot);
+            }
+        }
         Analysis {
             scenario,
             lqr,
@@ -616,7 +624,9 @@ pub struct Job {
     wk: WkFilter,
     traces: Vec<Option<Arc<Trace>>>,
     /// Per suspension, in a run without traces, its figures when the pass gave them.
-    lean: Vec<Option<(Vec<StepMetrics>, Comfort)>>,
+    without_trace: Vec<Option<([StepMetrics; 3], Comfort)>>,
+    /// A run of [`Analysis::figures`]: its placeholders are never kept by the engine.
+    lean: bool,
     /// The native simulation pass's moments and buffers ([`lanes`]).
     pass: lanes::JobState,
     comforts: Vec<Option<comfort::Comfort>>,
@@ -642,5 +652,46 @@ impl Job {
     /// Samples per simulated signal (a measure of how long each stage takes).
     pub fn samples(&self) -> usize {
         self.t.len()
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+    use crate::core::scenario::Preset;
+
+    /// The whole run of a job without traces; whether it needed the sample times (only a
+    /// suspension that took its trace does).
+    fn took_a_trace(s: &Scenario) -> bool {
+        let mut engine = Engine::default();
+        let mut job = engine.begin_with(s, true).expect("a valid scenario");
+        while !engine.step(&mut job) {}
+        !job.t.is_empty()
+    }
+
+    /// `Analysis::figures` runs without traces wherever the pass applies (every preset outside the
+    /// hardware mode), and takes the trace where it does not (moments that overflow, a sampled
+    /// loop).
+    #[test]
+    fn the_figures_take_no_trace_where_the_pass_applies() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut lean = 0;
+        for p in Preset::ALL {
+            let s = p.scenario();
+            if s.hardware_on() || s.hardware_loops() {
+                continue;
+            }
+            assert!(!took_a_trace(&s), "{p:?}");
+            lean += 1;
+        }
+        assert!(lean >= 3, "{lean} presets");
+        let mut huge = Scenario::default();
+        huge.road.height = 1e150;
+        assert!(took_a_trace(&huge));
+        let mut sampled = Scenario::default();
+        sampled.controller.sample_time = 0.005;
+        assert!(took_a_trace(&sampled));
     }
 }

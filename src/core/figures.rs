@@ -19,7 +19,7 @@ pub struct Figures {
 pub struct SuspensionFigures {
     pub which: Suspension,
     /// Per output of [`Output::PAPER`], in its order.
-    pub metrics: Vec<StepMetrics>,
+    pub metrics: [StepMetrics; 3],
     pub comfort: Comfort,
     /// Only in the hardware mode ([`crate::core::scenario::Scenario::hardware_on`]).
     pub hardware: Option<HardwareFigures>,
@@ -34,7 +34,7 @@ impl Figures {
                 .iter()
                 .map(|r| SuspensionFigures {
                     which: r.which,
-                    metrics: Output::PAPER.iter().map(|o| r.metrics[o.index()]).collect(),
+                    metrics: Output::PAPER.map(|o| r.metrics[o.index()]),
                     comfort: r.comfort,
                     hardware: r.hardware.clone(),
                 })
@@ -46,8 +46,9 @@ impl Figures {
         &self.suspensions[which.index()]
     }
 
-    /// The step figures of output `o` (one of [`Output::PAPER`]) of `which`.
-    pub fn metric(&self, which: Suspension, o: Output) -> &StepMetrics {
-        &self.get(which).metrics[o.index()]
+    /// The step figures of output `o` of `which`; `None` for an output not in [`Output::PAPER`].
+    pub fn metric(&self, which: Suspension, o: Output) -> Option<&StepMetrics> {
+        let i = Output::PAPER.iter().position(|p| *p == o)?;
+        Some(&self.get(which).metrics[i])
     }
 }

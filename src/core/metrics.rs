@@ -30,8 +30,7 @@ pub struct StepMetrics {
 /// Index of the sample just before t0 (0 if none is before it). A sample within rounding of t0 counts as
 /// at t0, not before it.
 pub fn index_before(t: &[f64], t0: f64) -> usize {
-    let dt = if t.len() > 1 { t[1] - t[0] } else { 1.0 };
-    t.partition_point(|&x| x < t0 - 1e-9 * dt).saturating_sub(1)
+    index_before_by(t.len(), |k| t[k], t0)
 }
 
 /// [`index_before`] of the `len` times `time(0) … time(len − 1)` (ascending), without a slice of them.
@@ -289,9 +288,9 @@ mod tests {
         }
     }
 
-    /// The index found from a time function is the one found in the slice of the same times, for
-    /// the grids the engine makes (k·dt), start times before, on, between and after the samples,
-    /// within rounding of one, and NaN.
+    /// The index found by bisection, from the slice or from a time function, is the one its
+    /// definition gives (a count of the samples before t0), for the grids the engine makes (k·dt),
+    /// start times before, on, between and after the samples, within rounding of one, and NaN.
     #[test]
     fn the_index_from_a_time_function_is_that_of_the_slice() {
         for dt in [1e-4, 1e-3, 2e-3, 1.0 / 3.0, 0.1, 1e-2] {
@@ -306,11 +305,16 @@ mod tests {
                     starts.extend([at - 1e-9 * dt, at - 2e-9 * dt, at - 0.5e-9 * dt]);
                 }
                 for t0 in starts {
+                    // The definition: the last of the samples before t0 − 1e-9·dt (0 if none).
+                    let step = if len > 1 { t[1] - t[0] } else { 1.0 };
+                    let before = t.iter().filter(|&&x| x < t0 - 1e-9 * step).count();
+                    let want = before.saturating_sub(1);
                     let by =
                         super::index_before_by(len, |k| crate::core::road::sample_time(k, dt), t0);
+                    assert_eq!(by, want, "dt {dt}, len {len}, t0 {t0}");
                     assert_eq!(
-                        by,
                         super::index_before(&t, t0),
+                        want,
                         "dt {dt}, len {len}, t0 {t0}"
                     );
                 }

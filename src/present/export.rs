@@ -129,8 +129,9 @@ pub struct MetricsReport {
 /// The figures table of `a` (what `sprung metrics` prints and the page's `#metrics` cells carry;
 /// [`Figures::of`] takes them from an analysis).
 pub fn metrics_report(a: &Figures) -> MetricsReport {
-    let entry = |s: Suspension, o: Output| {
-        let m = a.metric(s, o);
+    // The outputs by their place in `Output::PAPER`: travel, body acceleration, body displacement.
+    let entry = |s: Suspension, i: usize| {
+        let m = &a.get(s).metrics[i];
         MetricsEntry {
             rise_time: m.rise_time,
             peak: m.peak,
@@ -139,9 +140,9 @@ pub fn metrics_report(a: &Figures) -> MetricsReport {
         }
     };
     let block = |s: Suspension| MetricsSuspension {
-        travel: entry(s, Output::Travel),
-        body_accel: entry(s, Output::BodyAccel),
-        body_disp: entry(s, Output::BodyDisp),
+        travel: entry(s, 0),
+        body_accel: entry(s, 1),
+        body_disp: entry(s, 2),
         comfort: a.get(s).comfort,
         hardware: a.get(s).hardware.clone(),
     };

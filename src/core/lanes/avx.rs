@@ -124,6 +124,14 @@ unsafe fn get(v: __m256d, l: usize) -> f64 {
     }
 }
 
+/// The lanes of `v`.
+#[inline(always)]
+unsafe fn lanes_of(v: __m256d) -> [f64; L] {
+    let mut out = [0.0; L];
+    _mm256_storeu_pd(out.as_mut_ptr(), v);
+    out
+}
+
 #[inline(always)]
 unsafe fn load(p: &[f64; L]) -> __m256d {
     _mm256_loadu_pd(p.as_ptr())
@@ -320,6 +328,11 @@ unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
         moments: Moments::default(),
     };
     let mut k = steps.start;
+    // The quiet steps below need it.
+    debug_assert!(
+        k > 0 || x.iter().all(|g| lanes_of(*g).map(f64::to_bits) == [0; L]),
+        "a pass from step 0 starts at rest (+0.0)"
+    );
     // Quiet steps: from rest (a pass from step 0 starts there), while the road is +0.0 at a step and
     // at the next, the state stays +0.0 and the rows are those of step 0, bit for bit (every term
     // is a coefficient times +0.0, so every row is ±0 and the same each step). So is the filter:
@@ -413,10 +426,10 @@ pub(super) fn run(
 }
 
 /// What a run without traces keeps of one suspension ([`super::JobState::figures`]).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub(crate) struct Lean {
     /// The step figures of [`Output::PAPER`], in its order.
-    pub metrics: Vec<StepMetrics>,
+    pub metrics: [StepMetrics; 3],
     /// The weighted moments from sample `from` on.
     pub moments: Moments,
     /// The largest |travel| over every sample (as `metrics::max_abs`).
@@ -436,8 +449,8 @@ pub(crate) struct Scratch {
     starts: Vec<[[f64; L]; 4]>,
 }
 
-/// The lane groups that hold the rows of [`Output::PAPER`] (rows N−1 … N+1): from `first::<N>()`,
-/// at most two.
+/// The lane groups that hold the rows of [`Output::PAPER`] (rows N−1 … N+1): `groups::<N>()` of
+/// them from `first_group::<N>()`, at most two.
 const fn first_group<const N: usize>() -> usize {
     (N - 1) / L
 }
@@ -530,7 +543,7 @@ impl<const N: usize, const G: usize> Sink<G> for Summaries<'_, N, G> {
         if (k - self.from) & self.mask == 0 {
             let mut start = [[0.0; L]; 4];
             for (s, v) in start.iter_mut().zip(x) {
-                _mm256_storeu_pd(s.as_mut_ptr(), *v);
+                *s = lanes_of(*v);
             }
             self.starts.push(start);
         }
@@ -635,7 +648,7 @@ unsafe fn lean<const N: usize, const G: usize>(
         metrics.push(blocks::step_metrics(&summary, time, band, &mut samples));
     }
     Some(Lean {
-        metrics,
+        metrics: metrics.try_into().ok()?,
         moments,
         working_space: get(sums.travel, (N - 1 + Output::Travel.index()) % L),
     })
@@ -651,4 +664,61 @@ pub(super) fn figures(
     scratch: &mut Scratch,
 ) -> Option<Lean> {
     by_order!(d, lean(d, wk, zr, from, time, band, scratch))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::road;
+    use crate::core::scenario::Scenario;
+    use crate::core::simulate::tests::discretes;
+
+    /// The paper's outputs of steps `steps` from rest, in a pass over those steps alone (as a block
+    /// is re-simulated), against the same steps of a pass over the whole road.
+    unsafe fn first_steps<const N: usize, const G: usize>(
+        d: &Discrete,
+        zr: &[f64],
+        steps: std::ops::Range<usize>,
+    ) -> Option<()> {
+        let sim = SimLanes::<N, G>::new(d)?;
+        let mut whole = Trace::default();
+        let mut out = Signals::<N>::new(&mut whole.signals, zr.len());
+        let rest = [_mm256_setzero_pd(); G];
+        pass::<N, G, false, _>(&sim, None, zr, 0, 0..zr.len(), rest, &mut out);
+        out.finish(zr.len());
+        let mut block = Block::<N> {
+            start: steps.start,
+            values: Default::default(),
+        };
+        pass::<N, G, false, _>(&sim, None, zr, 0, steps.clone(), rest, &mut block);
+        for (o, values) in block.values.iter().enumerate() {
+            let want = &whole.signals[o][steps.clone()];
+            assert_eq!(values.len(), want.len());
+            for (a, b) in values.iter().zip(want) {
+                assert_eq!(a.to_bits(), b.to_bits(), "order {N}, output {o}, {steps:?}");
+            }
+        }
+        Some(())
+    }
+
+    fn check(d: &Discrete, zr: &[f64], steps: std::ops::Range<usize>) -> Option<()> {
+        by_order!(d, first_steps(d, zr, steps))
+    }
+
+    /// A pass that ends inside the quiet stretch (the road +0.0 from rest for 1 s here), or just
+    /// after it, gives the steps of the whole pass.
+    #[test]
+    fn a_pass_over_the_first_steps_of_a_quiet_stretch_gives_those_of_the_whole_pass() {
+        let s = Scenario::default();
+        let zr = road::samples(&s);
+        let quiet = zr.iter().position(|z| z.to_bits() != 0).expect("a bump");
+        assert!(quiet > 64);
+        let mut seen = 0;
+        for d in discretes(&s) {
+            for steps in [0..1, 0..2, 0..32, 0..quiet - 1, 0..quiet + 40] {
+                seen += check(&d, &zr, steps).map_or(0, |_| 1);
+            }
+        }
+        assert!(seen > 0 || !std::arch::is_x86_feature_detected!("avx2"));
+    }
 }

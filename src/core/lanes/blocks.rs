@@ -193,30 +193,31 @@ mod tests {
             let t: Vec<f64> = (0..y.len()).map(|k| k as f64 * dt).collect();
             for start in [0.0, 0.05, 0.5, 1e9] {
                 let from = metrics::index_before(&t, start);
-                let size = [1, 4, 32, 64][case % 4];
-                let (lo, hi) = summarise(&y, from, size);
-                let s = Summary {
-                    from,
-                    len: y.len(),
-                    size,
-                    y0: y[from],
-                    yf: y[y.len() - 1],
-                    lo: &lo,
-                    hi: &hi,
-                };
-                for band in [0.02, 0.0, 0.5] {
-                    let mut samples = |b: usize| {
-                        looked += 1;
-                        let a = from + b * size;
-                        y[a..(a + size).min(y.len())].to_vec()
+                for size in [1, 4, 32, 64] {
+                    let (lo, hi) = summarise(&y, from, size);
+                    let s = Summary {
+                        from,
+                        len: y.len(),
+                        size,
+                        y0: y[from],
+                        yf: y[y.len() - 1],
+                        lo: &lo,
+                        hi: &hi,
                     };
-                    let got = step_metrics(&s, &|k| t[k], band, &mut samples);
-                    let want = metrics::step_metrics(&t, &y, start, band);
-                    assert_eq!(
-                        bits(&got),
-                        bits(&want),
-                        "case {case}, start {start}, band {band}: {y:?}"
-                    );
+                    for band in [0.02, 0.0, 0.5] {
+                        let mut samples = |b: usize| {
+                            looked += 1;
+                            let a = from + b * size;
+                            y[a..(a + size).min(y.len())].to_vec()
+                        };
+                        let got = step_metrics(&s, &|k| t[k], band, &mut samples);
+                        let want = metrics::step_metrics(&t, &y, start, band);
+                        assert_eq!(
+                            bits(&got),
+                            bits(&want),
+                            "case {case}, start {start}, band {band}: {y:?}"
+                        );
+                    }
                 }
             }
         }

@@ -8,6 +8,14 @@
 //! step from sample k − 1 to k is taken as soon as the body acceleration at k is out, so that its
 //! dependency chain overlaps the simulation's, and the weighted signal is never stored.
 //!
+//! Steps from rest over a road of +0.0 (before a bump) repeat the first step's rows, bit for bit,
+//! and are not computed.
+//!
+//! A run without traces (`sprung metrics`, [`JobState::figures`]) stores none of the five signals:
+//! the pass keeps, per block of samples, the least and the largest value of the paper's outputs and
+//! the state at the block's start, and [`blocks`] finds the step figures in them, re-simulating a
+//! block only where its summary allows a hit; the tyre deflection is kept for the tyre load.
+//!
 //! Only with AVX2 (detected at run time), for the orders that [`Discrete::run`] specialises (5 to 9) and
 //! for the filter of [`crate::core::comfort::wk_state_space`]; anything else, and the wasm build, takes
 //! the scalar loops ([`run`] returns `None`).
@@ -90,10 +98,11 @@ impl JobState {
     }
 
     /// In a run without traces, the step figures of [`crate::core::Output::PAPER`] and the comfort
-    /// figures of the loop `d` of `s` without its trace ([`avx::Lean`]): the simulation's pass keeps
-    /// summaries of blocks of samples, and the step figures are found in them, re-simulating the few
-    /// blocks they point to. `None` where the pass does not apply, where the disturbance starts at or
-    /// after the last sample, or where the weighted moments are not finite (the trace gives them then).
+    /// figures of the loop `d` of `s` without its trace: the simulation's pass keeps summaries of
+    /// blocks of samples ([`blocks`]), and the step figures are found in them, re-simulating the
+    /// few blocks they point to. `None` where the pass does not apply (no AVX2, an order it does not
+    /// specialise, an empty road) or where the weighted moments are not finite (the trace gives
+    /// them then).
     #[inline(always)]
     pub(crate) fn figures(
         &mut self,
@@ -101,7 +110,7 @@ impl JobState {
         d: &Discrete,
         wk: &WkFilter,
         zr: &[f64],
-    ) -> Option<(Vec<StepMetrics>, Comfort)> {
+    ) -> Option<([StepMetrics; 3], Comfort)> {
         #[cfg(target_arch = "x86_64")]
         {
             if !self.lean {
@@ -327,7 +336,7 @@ mod tests {
                         assert_eq!(lean.moments, weighted_moments(&wk, accel, from));
                     }
                 }
-                // A disturbance at or after the end takes the trace.
+                // A first sample beyond the last (which `index_before_by` never gives) has no figures.
                 let none = avx::figures(&d, &wk, &zr, zr.len(), &|k| k as f64, 0.02, &mut scratch);
                 assert!(none.is_none());
             }
@@ -395,47 +404,57 @@ mod tests {
         }
     }
 
-    #[test]
-    fn any_body_acceleration_gives_the_comfort_figures_of_the_trace() {
-        use crate::core::comfort::{assess, assess_with};
-        use crate::core::scenario::Vehicle;
-        // An order-5 loop whose body acceleration is the road itself, so that the filter sees any
-        // input: huge values, ±∞, NaN, a tail of zeros.
+    /// An order-5 loop whose body acceleration is the road itself (travel half of it, body
+    /// displacement −2 times it), so that the filter and the figures see any input.
+    fn echo_loop(dt: f64) -> Discrete {
         let mut c = vec![0.0; 25];
         c[Output::BodyAccel.index() * 5 + 4] = 1.0;
         c[Output::Travel.index() * 5 + 4] = 0.5;
+        c[Output::BodyDisp.index() * 5 + 4] = -2.0;
         let mut phi = vec![0.0; 25];
         for i in 0..5 {
             phi[i * 5 + i] = 0.9;
         }
-        let dt = 1e-3;
-        let d = Discrete {
+        Discrete {
             n: 5,
             phi,
             gamma: vec![0.0; 5],
             c,
             dt,
-        };
+        }
+    }
+
+    /// Road `case` of the hostile ones: huge values, ±∞, NaN, a tail of zeros, lengths 1 to 333.
+    fn hostile_road(rng: &mut crate::numeric::rng::Rng, case: usize) -> Vec<f64> {
+        let len = [1, 2, 5, 40, 333][case % 5];
+        (0..len)
+            .map(|k| {
+                let u = rng.uniform_open0() - 0.5;
+                match (case / 5) % 6 {
+                    0 => u,
+                    1 => u * 1e300,
+                    2 if k == len / 2 => f64::INFINITY,
+                    3 if k % 7 == 2 => f64::NAN,
+                    4 if k > len / 3 => 0.0,
+                    5 => u * f64::MAX,
+                    _ => u,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn any_body_acceleration_gives_the_comfort_figures_of_the_trace() {
+        use crate::core::comfort::{assess, assess_with};
+        use crate::core::scenario::Vehicle;
+        let dt = 1e-3;
+        let d = echo_loop(dt);
         let wk = WkFilter::new(dt).expect("dt");
         let plant = Vehicle::default();
         let mut rng = crate::numeric::rng::Rng::new(11);
         for case in 0..60 {
-            let len = [1, 2, 5, 40, 333][case % 5];
-            let zr: Vec<f64> = (0..len)
-                .map(|k| {
-                    let u = rng.uniform_open0() - 0.5;
-                    match (case / 5) % 6 {
-                        0 => u,
-                        1 => u * 1e300,
-                        2 if k == len / 2 => f64::INFINITY,
-                        3 if k % 7 == 2 => f64::NAN,
-                        4 if k > len / 3 => 0.0,
-                        5 => u * f64::MAX,
-                        _ => u,
-                    }
-                })
-                .collect();
-            let t: Vec<f64> = (0..len).map(|k| k as f64 * dt).collect();
+            let zr = hostile_road(&mut rng, case);
+            let t: Vec<f64> = (0..zr.len()).map(|k| k as f64 * dt).collect();
             for start in [0.0, 0.0105, 1.0] {
                 let from = crate::core::metrics::index_before(&t, start);
                 let (trace, moments) = run(&d, Some(&wk), &zr, from).expect("the pass applies");
@@ -444,6 +463,52 @@ mod tests {
                 assert_eq!(format!("{got:?}"), format!("{want:?}"), "case {case}");
             }
         }
+    }
+
+    /// The figures without a trace through the pass itself (its least and largest values in
+    /// lanes) for outputs that are huge, infinite or NaN, against those of the trace.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn the_figures_without_a_trace_hold_for_any_output() {
+        use crate::core::metrics::{max_abs, step_metrics};
+        let dt = 1e-3;
+        let d = echo_loop(dt);
+        let wk = WkFilter::new(dt).expect("dt");
+        let mut scratch = avx::Scratch::default();
+        let mut rng = crate::numeric::rng::Rng::new(12);
+        let mut seen = 0;
+        for case in 0..120 {
+            let zr = hostile_road(&mut rng, case);
+            let t: Vec<f64> = (0..zr.len()).map(|k| k as f64 * dt).collect();
+            let scalar = d.run_scalar(&zr);
+            for start in [0.0, 0.0105, 1.0] {
+                let from = crate::core::metrics::index_before(&t, start);
+                for band in [0.02, 0.0] {
+                    let lean = avx::figures(&d, &wk, &zr, from, &|k| t[k], band, &mut scratch);
+                    let Some(lean) = lean else {
+                        assert!(!avx2(), "case {case}: no figures on AVX2");
+                        continue;
+                    };
+                    seen += 1;
+                    for (o, got) in Output::PAPER.iter().zip(&lean.metrics) {
+                        let want = step_metrics(&t, scalar.get(*o), start, band);
+                        assert_eq!(
+                            format!("{got:?}"),
+                            format!("{want:?}"),
+                            "case {case}, {o:?}"
+                        );
+                        assert_eq!(got.peak.to_bits(), want.peak.to_bits(), "case {case}");
+                    }
+                    let travel = max_abs(scalar.get(Output::Travel));
+                    assert_eq!(
+                        lean.working_space.to_bits(),
+                        travel.to_bits(),
+                        "case {case}"
+                    );
+                }
+            }
+        }
+        assert!(seen > 0 || !avx2());
     }
 
     #[test]
