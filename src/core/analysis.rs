@@ -246,6 +246,9 @@ impl Engine {
     /// [`Engine::begin`]; `lean` for a run of [`Analysis::figures`], which leaves out the sample
     /// times, the random-road figures and the bound (placeholders, which the engine never keeps).
     fn begin_with(&mut self, s: &Scenario, lean: bool) -> Result<Job> {
+        // Only the native pass runs without traces; the wasm build (whose size is budgeted) leaves
+        // nothing out, and has none of this code.
+        let lean = lean && cfg!(target_arch = "x86_64");
         s.validate()?;
         let mut rec = Recomputed::default();
 
@@ -417,7 +420,6 @@ impl Engine {
             slots,
             wk,
             traces: vec![None, None, None],
-            without_trace: vec![None, None, None],
             lean,
             pass: lanes::JobState::new(lean),
             comforts: vec![None, None, None],
@@ -452,16 +454,18 @@ impl Engine {
                 _ => {
                     job.rec.simulated[stage] = true;
                     let slot = &job.slots[stage];
-                    job.without_trace[stage] = match (&slot.sampled, on) {
-                        (None, false) => job.pass.figures(s, &slot.discrete, &job.wk, &job.zr),
-                        _ => None,
+                    let lean = match (&slot.sampled, on) {
+                        (None, false) => {
+                            job.pass.figures(stage, s, &slot.discrete, &job.wk, &job.zr)
+                        }
+                        _ => false,
                     };
-                    if job.t.len() != job.zr.len() && job.without_trace[stage].is_none() {
+                    if job.t.len() != job.zr.len() && !lean {
                         // A run without traces that takes the trace after all needs the times.
                         job.t = sample_times(s);
                     }
                     match &slot.sampled {
-                        _ if job.without_trace[stage].is_some() => (Arc::default(), None),
+                        _ if lean => (Arc::default(), None),
                         Some(sm) => {
                             let (trace, figures) = sm.run(&job.zr);
                             (Arc::new(trace), Some(figures))
@@ -500,7 +504,7 @@ impl Engine {
             let which = Suspension::ALL[i];
             let previous = self.last.as_ref().map(|l| l.get(which));
             job.comforts[i] = match (previous, &job.traces[i]) {
-                _ if job.without_trace[i].is_some() => None,
+                _ if job.pass.without_trace(i) => None,
                 (Some(p), _) if !job.rec.simulated[i] => Some(p.comfort),
                 (_, Some(trace)) => Some(comfort::assess_with(
                     &job.t,
@@ -516,7 +520,7 @@ impl Engine {
             let i = stage - 6;
             let which = Suspension::ALL[i];
             let trace = job.traces[i].take().unwrap_or_default();
-            let lean = job.without_trace[i].take();
+            let lean = job.pass.take_figures(i);
             let comfort = match (&lean, job.comforts[i].take()) {
                 (Some((_, c)), _) => *c,
                 (None, Some(c)) => c,
@@ -623,8 +627,6 @@ pub struct Job {
     slots: Vec<LoopSlot>,
     wk: WkFilter,
     traces: Vec<Option<Arc<Trace>>>,
-    /// Per suspension, in a run without traces, its figures when the pass gave them.
-    without_trace: Vec<Option<([StepMetrics; 3], Comfort)>>,
     /// A run of [`Analysis::figures`]: its placeholders are never kept by the engine.
     lean: bool,
     /// The native simulation pass's moments and buffers ([`lanes`]).

@@ -160,7 +160,7 @@ fn bump_period(road: &Road) -> f64 {
 }
 
 /// The bump of duration `period` at time `t`.
-#[inline(always)]
+#[inline]
 fn bump(road: &Road, period: f64, t: f64) -> f64 {
     let tau = t - road.start;
     // A bump so short that its period underflows to 0 is no bump (and 0/0 would be NaN).

@@ -40,7 +40,14 @@ pub(crate) struct JobState {
     /// The buffers of [`JobState::figures`].
     #[cfg(target_arch = "x86_64")]
     scratch: avx::Scratch,
+    /// Per suspension, the figures [`JobState::figures`] found without its trace.
+    #[cfg(target_arch = "x86_64")]
+    without_trace: [Option<WithoutTrace>; 3],
 }
+
+/// The step figures of [`crate::core::Output::PAPER`] and the comfort figures of a suspension run
+/// without its trace.
+pub(crate) type WithoutTrace = ([StepMetrics; 3], Comfort);
 
 impl JobState {
     /// The state of a job; `lean` for a run without traces, in which each suspension's buffers go to
@@ -97,45 +104,85 @@ impl JobState {
         }
     }
 
-    /// In a run without traces, the step figures of [`crate::core::Output::PAPER`] and the comfort
-    /// figures of the loop `d` of `s` without its trace: the simulation's pass keeps summaries of
-    /// blocks of samples ([`blocks`]), and the step figures are found in them, re-simulating the
-    /// few blocks they point to. `None` where the pass does not apply (no AVX2, an order it does not
-    /// specialise, an empty road) or where the weighted moments are not finite (the trace gives
-    /// them then).
+    /// In a run without traces, finds the step figures of [`crate::core::Output::PAPER`] and the
+    /// comfort figures of suspension `i`, the loop `d` of `s`, without its trace, and keeps them for
+    /// [`JobState::take_figures`]: the simulation's pass keeps summaries of blocks of samples
+    /// ([`blocks`]), and the step figures are found in them, re-simulating the few blocks they
+    /// point to. Returns whether it did: not where the pass does not apply (no AVX2, an order it
+    /// does not specialise, an empty road), nor where the weighted moments are not finite (the
+    /// trace gives them then). Never in a build without the pass (wasm).
     #[inline(always)]
     pub(crate) fn figures(
+        &mut self,
+        i: usize,
+        s: &Scenario,
+        d: &Discrete,
+        wk: &WkFilter,
+        zr: &[f64],
+    ) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            self.without_trace[i] = self.lean.then(|| self.figures_of(s, d, wk, zr)).flatten();
+            self.without_trace[i].is_some()
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let _ = (i, s, d, wk, zr);
+            false
+        }
+    }
+
+    /// Whether suspension `i` was run without its trace ([`JobState::figures`]).
+    #[inline(always)]
+    pub(crate) fn without_trace(&self, i: usize) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            self.without_trace[i].is_some()
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let _ = i;
+            false
+        }
+    }
+
+    /// The figures [`JobState::figures`] found for suspension `i`.
+    #[inline(always)]
+    pub(crate) fn take_figures(&mut self, i: usize) -> Option<WithoutTrace> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            self.without_trace[i].take()
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let _ = i;
+            None
+        }
+    }
+
+    /// The work of [`JobState::figures`].
+    #[cfg(target_arch = "x86_64")]
+    fn figures_of(
         &mut self,
         s: &Scenario,
         d: &Discrete,
         wk: &WkFilter,
         zr: &[f64],
-    ) -> Option<([StepMetrics; 3], Comfort)> {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if !self.lean {
-                return None;
-            }
-            let dt = s.dt;
-            let time = move |k: usize| crate::core::road::sample_time(k, dt);
-            let from = crate::core::metrics::index_before_by(zr.len(), time, s.road.start);
-            let scratch = &mut self.scratch;
-            let lean = avx::figures(d, wk, zr, from, &time, s.settling_band, scratch)?;
-            let comfort = crate::core::comfort::assess_lean(
-                &scratch.tyre_defl,
-                lean.working_space,
-                &s.plant_vehicle(),
-                from,
-                dt,
-                &lean.moments,
-            )?;
-            Some((lean.metrics, comfort))
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            let _ = (s, d, wk, zr);
-            None
-        }
+    ) -> Option<WithoutTrace> {
+        let dt = s.dt;
+        let time = move |k: usize| crate::core::road::sample_time(k, dt);
+        let from = crate::core::metrics::index_before_by(zr.len(), time, s.road.start);
+        let scratch = &mut self.scratch;
+        let lean = avx::figures(d, wk, zr, from, &time, s.settling_band, scratch)?;
+        let comfort = crate::core::comfort::assess_lean(
+            &scratch.tyre_defl,
+            lean.working_space,
+            &s.plant_vehicle(),
+            from,
+            dt,
+            &lean.moments,
+        )?;
+        Some((lean.metrics, comfort))
     }
 
     /// The moments that [`JobState::simulate`] left for suspension `i`.
