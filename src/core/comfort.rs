@@ -513,12 +513,19 @@ pub(crate) fn weighted_moments(filter: &WkFilter, u: &[f64], from: usize) -> Mom
 
 /// The dynamic tyre load coefficient: the standard deviation of `force` over `window` (two passes: the
 /// mean, then the mean square deviation) over the static wheel load.
-fn tyre_load(window: std::ops::Range<usize>, force: impl Fn(usize) -> f64, plant: &Vehicle) -> f64 {
+/// `sum`, when given, is the first pass's sum of the forces (taken in the simulation's pass).
+fn tyre_load(
+    window: std::ops::Range<usize>,
+    force: impl Fn(usize) -> f64,
+    plant: &Vehicle,
+    sum: Option<f64>,
+) -> f64 {
     let count = window.len();
     if count == 0 {
         return 0.0;
     }
-    let mean = window.clone().map(&force).sum::<f64>() / count as f64;
+    let sum = sum.unwrap_or_else(|| window.clone().map(&force).sum::<f64>());
+    let mean = sum / count as f64;
     let var = window.map(|k| (force(k) - mean).powi(2)).sum::<f64>() / count as f64;
     var.sqrt() / ((plant.sprung_mass + plant.unsprung_mass) * G)
 }
@@ -564,9 +571,10 @@ pub(crate) fn assess_with(
 }
 
 /// [`assess`] of a run without traces: from the tyre deflection at every sample, the largest
-/// |travel| (as `metrics::max_abs` of the travel) and the weighted moments from sample `i0` on;
-/// `None` when the moments are not finite (only the trace's weighted signal gives the figures then).
-/// Only the native pass ([`crate::core::lanes`]) runs without traces.
+/// |travel| (as `metrics::max_abs` of the travel), the weighted moments from sample `i0` on and
+/// the sum of [`spring_force`] over the same samples (from `Iterator::sum`'s first value, in
+/// order); `None` when the moments are not finite (only the trace's weighted signal gives the
+/// figures then). Only the native pass ([`crate::core::lanes`]) runs without traces.
 #[cfg(target_arch = "x86_64")]
 pub(crate) fn assess_lean(
     tyre_defl: &[f64],
@@ -575,10 +583,29 @@ pub(crate) fn assess_lean(
     i0: usize,
     dt: f64,
     moments: &Moments,
+    force_sum: f64,
 ) -> Option<Comfort> {
     let samples = tyre_defl.len().saturating_sub(i0);
-    known(moments, samples)
-        .then(|| tyre_figures(tyre_defl, working_space, plant, i0, dt, moments.figures(dt)))
+    known(moments, samples).then(|| {
+        let weighted = moments.figures(dt);
+        tyre_figures(
+            tyre_defl,
+            working_space,
+            plant,
+            i0,
+            dt,
+            weighted,
+            Some(force_sum),
+        )
+    })
+}
+
+/// The tyre force of an undamped tyre (or of a trace too short for a rate) at deflection `x3`:
+/// `k·x3 + b·0`, where `(k, b)` are the tyre's stiffness and damping.
+#[inline(always)]
+pub(crate) fn spring_force((k, b): (f64, f64), x3: f64) -> f64 {
+    // (+ b·0: the rate's term of the damped case, so that the sums have the same bits.)
+    k * x3 + b * 0.0
 }
 
 /// The figures of [`assess`] from the weighted body acceleration's (aw, peak, VDV), over the samples
@@ -598,10 +625,12 @@ fn figures_of(
         i0,
         dt,
         weighted,
+        None,
     )
 }
 
-/// [`figures_of`] from the tyre deflection `x3` and the working space.
+/// [`figures_of`] from the tyre deflection `x3` and the working space; `force_sum`, when given, is
+/// the sum of [`spring_force`] over the samples from `i0` on.
 fn tyre_figures(
     x3: &[f64],
     working_space: f64,
@@ -609,15 +638,15 @@ fn tyre_figures(
     i0: usize,
     dt: f64,
     (aw, peak, vdv): (f64, f64, f64),
+    force_sum: Option<f64>,
 ) -> Comfort {
     let crest_factor = if aw > 0.0 { peak / aw } else { 0.0 };
 
     let window = i0.min(x3.len())..x3.len();
     let dynamic_tyre_load = if plant.tyre_damping == 0.0 || x3.len() < 2 {
         // No damping (the paper's tyre): the force is the spring's alone, and its loops are tight.
-        let (k, b) = (plant.tyre_stiffness, plant.tyre_damping);
-        // (+ b·0: the rate's term of the damped case, so that the sums have the same bits.)
-        tyre_load(window, |i| k * x3[i] + b * 0.0, plant)
+        let tyre = (plant.tyre_stiffness, plant.tyre_damping);
+        tyre_load(window, |i| spring_force(tyre, x3[i]), plant, force_sum)
     } else {
         let force = |i: usize| -> f64 {
             let rate = if i == 0 {
@@ -629,7 +658,7 @@ fn tyre_figures(
             };
             plant.tyre_stiffness * x3[i] + plant.tyre_damping * rate
         };
-        tyre_load(window, force, plant)
+        tyre_load(window, force, plant, None)
     };
     Comfort {
         weighted_rms_accel: aw,

@@ -8,7 +8,7 @@ use std::arch::x86_64::{
 };
 
 use super::blocks::{self, Summary};
-use crate::core::comfort::{Moments, WkFilter};
+use crate::core::comfort::{spring_force, Moments, WkFilter};
 use crate::core::metrics::StepMetrics;
 use crate::core::simulate::{Discrete, Trace, REST_BELOW, TINY};
 use crate::core::Output;
@@ -434,6 +434,9 @@ pub(crate) struct Lean {
     pub moments: Moments,
     /// The largest |travel| over every sample (as `metrics::max_abs`).
     pub working_space: f64,
+    /// The sum of `comfort::spring_force` over the samples from `from` on, in order from
+    /// `Iterator::sum`'s first value (the tyre load's first pass).
+    pub force_sum: f64,
 }
 
 /// The buffers of a run without traces, kept from one suspension to the next (first-touch page
@@ -468,6 +471,9 @@ struct Summaries<'a, const N: usize, const G: usize> {
     mask: usize,
     travel: __m256d,
     tyre_defl: &'a mut Vec<f64>,
+    /// The tyre's stiffness and damping, and the sum of the spring force from `from` on.
+    tyre: (f64, f64),
+    force_sum: f64,
     y0: [__m256d; 2],
     yf: [__m256d; 2],
     lo: [__m256d; 2],
@@ -488,7 +494,7 @@ unsafe fn paper_lanes<const N: usize>(v: &[__m256d; 2]) -> [f64; 3] {
 }
 
 impl<'a, const N: usize, const G: usize> Summaries<'a, N, G> {
-    unsafe fn new(len: usize, from: usize, scratch: &'a mut Scratch) -> Self {
+    unsafe fn new(len: usize, from: usize, tyre: (f64, f64), scratch: &'a mut Scratch) -> Self {
         let size = blocks::block_size(len.saturating_sub(from));
         let blocks = len.saturating_sub(from).div_ceil(size);
         let Scratch {
@@ -508,6 +514,8 @@ impl<'a, const N: usize, const G: usize> Summaries<'a, N, G> {
             mask: size - 1,
             travel: _mm256_setzero_pd(),
             tyre_defl,
+            tyre,
+            force_sum: std::iter::empty::<f64>().sum(),
             y0: [_mm256_setzero_pd(); 2],
             yf: [_mm256_setzero_pd(); 2],
             lo: [_mm256_set1_pd(f64::INFINITY); 2],
@@ -526,16 +534,13 @@ impl<const N: usize, const G: usize> Sink<G> for Summaries<'_, N, G> {
         // As `if d > m { d } else { m }`: MAXPD returns its second operand unless the first is larger.
         self.travel = _mm256_max_pd(abs(rows[t / L]), self.travel);
         let r = N - 1 + Output::TyreDefl.index();
+        let x3 = get(rows[r / L], r % L);
         // SAFETY: `new` reserved room for every sample, and k is one (the trait's contract).
-        unsafe {
-            self.tyre_defl
-                .as_mut_ptr()
-                .add(k)
-                .write(get(rows[r / L], r % L))
-        };
+        unsafe { self.tyre_defl.as_mut_ptr().add(k).write(x3) };
         if k < self.from {
             return;
         }
+        self.force_sum += spring_force(self.tyre, x3);
         let g0 = first_group::<N>();
         if k == self.from {
             self.y0[..groups::<N>()].copy_from_slice(&rows[g0..g0 + groups::<N>()]);
@@ -582,6 +587,18 @@ impl<const N: usize, const G: usize> Sink<G> for Block<N> {
     }
 }
 
+/// What the figures of a run without traces are taken for.
+pub(crate) struct Window<'a> {
+    /// The first sample of the disturbance (y0's).
+    pub from: usize,
+    /// Sample k's time.
+    pub time: &'a dyn Fn(usize) -> f64,
+    /// The settling band.
+    pub band: f64,
+    /// The tyre's stiffness and damping (`comfort::spring_force`).
+    pub tyre: (f64, f64),
+}
+
 /// The figures of a run without traces for order `N` (see [`Lean`]).
 ///
 /// Safety: the CPU must have AVX2.
@@ -589,18 +606,22 @@ unsafe fn lean<const N: usize, const G: usize>(
     d: &Discrete,
     wk: &WkFilter,
     zr: &[f64],
-    from: usize,
-    time: &dyn Fn(usize) -> f64,
-    band: f64,
+    w: &Window,
     scratch: &mut Scratch,
 ) -> Option<Lean> {
+    let Window {
+        from,
+        time,
+        band,
+        tyre,
+    } = *w;
     let sim = SimLanes::<N, G>::new(d)?;
     let filter = WkLanes::new(wk)?;
     let len = zr.len();
     if from >= len {
         return None;
     }
-    let mut sums = Summaries::<N, G>::new(len, from, scratch);
+    let mut sums = Summaries::<N, G>::new(len, from, tyre, scratch);
     let x = [_mm256_setzero_pd(); G];
     // SAFETY: the caller guarantees AVX2.
     let moments =
@@ -651,6 +672,7 @@ unsafe fn lean<const N: usize, const G: usize>(
         metrics: metrics.try_into().ok()?,
         moments,
         working_space: get(sums.travel, (N - 1 + Output::Travel.index()) % L),
+        force_sum: sums.force_sum,
     })
 }
 
@@ -658,12 +680,10 @@ pub(super) fn figures(
     d: &Discrete,
     wk: &WkFilter,
     zr: &[f64],
-    from: usize,
-    time: &dyn Fn(usize) -> f64,
-    band: f64,
+    w: &Window,
     scratch: &mut Scratch,
 ) -> Option<Lean> {
-    by_order!(d, lean(d, wk, zr, from, time, band, scratch))
+    by_order!(d, lean(d, wk, zr, w, scratch))
 }
 
 #[cfg(test)]

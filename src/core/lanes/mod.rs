@@ -173,14 +173,23 @@ impl JobState {
         let time = move |k: usize| crate::core::road::sample_time(k, dt);
         let from = crate::core::metrics::index_before_by(zr.len(), time, s.road.start);
         let scratch = &mut self.scratch;
-        let lean = avx::figures(d, wk, zr, from, &time, s.settling_band, scratch)?;
+        let plant = s.plant_vehicle();
+        let tyre = (plant.tyre_stiffness, plant.tyre_damping);
+        let window = avx::Window {
+            from,
+            time: &time,
+            band: s.settling_band,
+            tyre,
+        };
+        let lean = avx::figures(d, wk, zr, &window, scratch)?;
         let comfort = crate::core::comfort::assess_lean(
             &scratch.tyre_defl,
             lean.working_space,
-            &s.plant_vehicle(),
+            &plant,
             from,
             dt,
             &lean.moments,
+            lean.force_sum,
         )?;
         Some((lean.metrics, comfort))
     }
@@ -328,6 +337,7 @@ mod tests {
     #[test]
     #[cfg(target_arch = "x86_64")]
     fn the_figures_without_a_trace_are_those_of_the_trace() {
+        use crate::core::comfort::spring_force;
         use crate::core::metrics::{max_abs, step_metrics};
         let mut cases: Vec<Scenario> = Preset::ALL.iter().map(|p| p.scenario()).collect();
         for (travel_kd, travel_ki, dt, kind) in [
@@ -358,7 +368,14 @@ mod tests {
                 for from in [0, 1, zr.len() / 3, zr.len() - 64, zr.len() - 1] {
                     for band in [0.02, 0.0] {
                         let time = |k| road::sample_time(k, dt);
-                        let lean = avx::figures(&d, &wk, &zr, from, &time, band, &mut scratch);
+                        let tyre = [(s.vehicle.tyre_stiffness, 0.0), (2e5, -35.0)][from % 2];
+                        let window = avx::Window {
+                            from,
+                            time: &time,
+                            band,
+                            tyre,
+                        };
+                        let lean = avx::figures(&d, &wk, &zr, &window, &mut scratch);
                         let Some(lean) = lean else {
                             assert!(!avx2(), "no figures on AVX2, order {}", d.n);
                             continue;
@@ -372,19 +389,26 @@ mod tests {
                         }
                         let travel = max_abs(scalar.get(Output::Travel));
                         assert_eq!(lean.working_space.to_bits(), travel.to_bits());
-                        let tyre = scalar.get(Output::TyreDefl);
+                        let x3 = scalar.get(Output::TyreDefl);
                         let got = &scratch.tyre_defl;
-                        assert!(got
-                            .iter()
-                            .zip(tyre)
-                            .all(|(a, b)| a.to_bits() == b.to_bits()));
-                        assert_eq!(got.len(), tyre.len());
+                        assert!(got.iter().zip(x3).all(|(a, b)| a.to_bits() == b.to_bits()));
+                        assert_eq!(got.len(), x3.len());
+                        // The tyre load's first sum, as `Iterator::sum` takes it.
+                        let forces = x3[from..].iter().map(|x| spring_force(tyre, *x));
+                        let want = forces.sum::<f64>();
+                        assert_eq!(lean.force_sum.to_bits(), want.to_bits(), "{from}");
                         let accel = scalar.get(Output::BodyAccel);
                         assert_eq!(lean.moments, weighted_moments(&wk, accel, from));
                     }
                 }
                 // A first sample beyond the last (which `index_before_by` never gives) has no figures.
-                let none = avx::figures(&d, &wk, &zr, zr.len(), &|k| k as f64, 0.02, &mut scratch);
+                let beyond = avx::Window {
+                    from: zr.len(),
+                    time: &|k| k as f64,
+                    band: 0.02,
+                    tyre: (1.0, 0.0),
+                };
+                let none = avx::figures(&d, &wk, &zr, &beyond, &mut scratch);
                 assert!(none.is_none());
             }
         }
@@ -531,7 +555,13 @@ mod tests {
             for start in [0.0, 0.0105, 1.0] {
                 let from = crate::core::metrics::index_before(&t, start);
                 for band in [0.02, 0.0] {
-                    let lean = avx::figures(&d, &wk, &zr, from, &|k| t[k], band, &mut scratch);
+                    let window = avx::Window {
+                        from,
+                        time: &|k| t[k],
+                        band,
+                        tyre: (1.0, 0.0),
+                    };
+                    let lean = avx::figures(&d, &wk, &zr, &window, &mut scratch);
                     let Some(lean) = lean else {
                         assert!(!avx2(), "case {case}: no figures on AVX2");
                         continue;
