@@ -443,8 +443,8 @@ pub(crate) struct Lean {
 /// faults are a large part of its time).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Scratch {
-    /// The tyre deflection at every sample of the last suspension (the tyre load's two passes
-    /// need it).
+    /// The tyre deflection at every sample of the last suspension (the tyre load's variance needs
+    /// it after the mean).
     pub tyre_defl: Vec<f64>,
     /// Per block: the least and the largest value, per output.
     blocks: Vec<[[f64; 3]; 2]>,
@@ -462,8 +462,9 @@ const fn groups<const N: usize>() -> usize {
 }
 
 /// The summaries of a run without traces: every sample's tyre deflection, the largest |travel|, and
-/// from sample `from` on, per block of [`blocks::block_size`] samples, the state at the block's start and the
-/// least and the largest y of each output of [`Output::PAPER`] (NaN never counts, as in `metrics`).
+/// from sample `from` on the spring force's sum and, per block of [`blocks::block_size`] samples,
+/// the state at the block's start and the least and the largest y of each output of
+/// [`Output::PAPER`] (NaN never counts, as in `metrics`).
 struct Summaries<'a, const N: usize, const G: usize> {
     from: usize,
     last: usize,
