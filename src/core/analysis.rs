@@ -420,7 +420,6 @@ impl Engine {
             slots,
             wk,
             traces: vec![None, None, None],
-            lean,
             pass: lanes::JobState::new(lean),
             comforts: vec![None, None, None],
             results: Vec::with_capacity(3),
@@ -587,13 +586,13 @@ impl Engine {
             rec,
             bound,
             hardware,
-            lean,
+            pass,
             ..
         } = job;
         self.recomputed = rec;
         // A run without traces has no sample times and placeholders for the random-road figures:
         // nothing of it may serve a later update.
-        if !lean {
+        if !pass.lean() {
             self.lqr = Some((lqr_key, lqr.clone()));
             self.road = Some((road_key, t.clone(), zr.clone()));
             for (i, slot) in slots.into_iter().enumerate() {
@@ -627,9 +626,8 @@ pub struct Job {
     slots: Vec<LoopSlot>,
     wk: WkFilter,
     traces: Vec<Option<Arc<Trace>>>,
-    /// A run of [`Analysis::figures`]: its placeholders are never kept by the engine.
-    lean: bool,
-    /// The native simulation pass's moments and buffers ([`lanes`]).
+    /// The native simulation pass's moments and buffers ([`lanes`]); whether this is a run of
+    /// [`Analysis::figures`], whose placeholders the engine never keeps.
     pass: lanes::JobState,
     comforts: Vec<Option<comfort::Comfort>>,
     results: Vec<SuspensionResult>,

@@ -45,10 +45,4 @@ impl Figures {
     pub fn get(&self, which: Suspension) -> &SuspensionFigures {
         &self.suspensions[which.index()]
     }
-
-    /// The step figures of output `o` of `which`; `None` for an output not in [`Output::PAPER`].
-    pub fn metric(&self, which: Suspension, o: Output) -> Option<&StepMetrics> {
-        let i = Output::PAPER.iter().position(|p| *p == o)?;
-        Some(&self.get(which).metrics[i])
-    }
 }

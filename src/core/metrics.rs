@@ -102,7 +102,7 @@ const IN_LANES: bool = cfg!(not(target_arch = "wasm32"));
 /// The largest |v − y0| over `y`, at least 0; a NaN deviation never counts (as a running maximum
 /// from 0 with a strict comparison). Four running maxima, one per lane: the maximum of exact values
 /// does not depend on the order they are taken in.
-fn largest_deviation(y: &[f64], y0: f64) -> f64 {
+pub(crate) fn largest_deviation(y: &[f64], y0: f64) -> f64 {
     if !IN_LANES {
         return y.iter().fold(0.0, |m, v| {
             let d = (v - y0).abs();

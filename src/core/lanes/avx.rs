@@ -574,7 +574,6 @@ impl<const N: usize, const G: usize> Sink<G> for Summaries<'_, N, G> {
 
 /// The outputs of [`Output::PAPER`] over one block, re-simulated from the state at its start.
 struct Block<const N: usize> {
-    start: usize,
     values: [Vec<f64>; 3],
 }
 
@@ -633,8 +632,7 @@ unsafe fn lean<const N: usize, const G: usize>(
     // Blocks re-simulated so far (the peak, rise and settling of the three outputs are mostly in
     // the same few).
     let mut done: Vec<(usize, [Vec<f64>; 3])> = Vec::new();
-    let mut metrics = Vec::with_capacity(3);
-    for o in 0..3 {
+    let metrics = std::array::from_fn(|o| {
         let column = |i: usize| -> Vec<f64> { sums.blocks.iter().map(|b| b[i][o]).collect() };
         let size = sums.mask + 1;
         let summary = Summary {
@@ -657,20 +655,19 @@ unsafe fn lean<const N: usize, const G: usize>(
                 *v = load(s);
             }
             let mut block = Block::<N> {
-                start,
                 values: std::array::from_fn(|_| Vec::with_capacity(end - start)),
             };
             // SAFETY: the caller guarantees AVX2.
             unsafe { pass::<N, G, false, _>(&sim, None, zr, from, start..end, x, &mut block) };
-            debug_assert_eq!(block.start + block.values[o].len(), end);
+            debug_assert_eq!(block.values[o].len(), end - start);
             let v = block.values[o].clone();
             done.push((b, block.values));
             v
         };
-        metrics.push(blocks::step_metrics(&summary, time, band, &mut samples));
-    }
+        blocks::step_metrics(&summary, time, band, &mut samples)
+    });
     Some(Lean {
-        metrics: metrics.try_into().ok()?,
+        metrics,
         moments,
         working_space: get(sums.travel, (N - 1 + Output::Travel.index()) % L),
         force_sum: sums.force_sum,
@@ -708,7 +705,6 @@ mod tests {
         pass::<N, G, false, _>(&sim, None, zr, 0, 0..zr.len(), rest, &mut out);
         out.finish(zr.len());
         let mut block = Block::<N> {
-            start: steps.start,
             values: Default::default(),
         };
         pass::<N, G, false, _>(&sim, None, zr, 0, steps.clone(), rest, &mut block);

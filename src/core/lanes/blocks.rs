@@ -10,7 +10,7 @@
 //! that passes the test but holds no hit is passed over, so the result is the same whatever the
 //! summaries let through.
 
-use crate::core::metrics::StepMetrics;
+use crate::core::metrics::{largest_deviation, max_abs, StepMetrics};
 
 /// Samples per block for a run of `samples` samples from the disturbance on, a power of two: a block's
 /// summary costs its memory's first touch, and a block looked at again its re-simulation, and 32
@@ -53,16 +53,16 @@ pub(crate) fn step_metrics(
         settling_time: None,
         step_like: false,
     };
-    // The largest |y − y0| of each block, at its least or largest y (0 for a block of NaNs); a NaN
-    // deviation never counts.
-    let larger = |m: f64, d: f64| if d > m { d } else { m };
+    // The largest |y − y0| of each block, at its least or largest y (0 for a block of NaNs), as
+    // `step_metrics` takes it over the samples.
     let dev: Vec<f64> = (0..s.lo.len())
         .map(|b| match s.lo[b] <= s.hi[b] {
-            true => larger(larger(0.0, (s.lo[b] - y0).abs()), (s.hi[b] - y0).abs()),
+            true => largest_deviation(&[s.lo[b], s.hi[b]], y0),
             false => 0.0,
         })
         .collect();
-    let max_dev = dev.iter().fold(0.0, |m, &d| larger(m, d));
+    // The deviations are 0 or more, and NaN never: their largest |d − 0| is their largest.
+    let max_dev = max_abs(&dev);
     if max_dev.is_nan() || max_dev <= 0.0 || !max_dev.is_finite() {
         return none;
     }
