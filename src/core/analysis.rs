@@ -32,7 +32,7 @@ pub struct Analysis {
     /// Sample times, s (shared with the engine's cache and the next update's job, never copied).
     pub t: Arc<[f64]>,
     /// Road displacement zr at each sample, m (shared likewise).
-    pub road: Arc<[f64]>,
+    pub road: road::Samples,
     /// Per suspension, in [`Suspension::ALL`] order.
     pub suspensions: Vec<SuspensionResult>,
     /// j_bound: the least random-road cost any controller of this plant can reach
@@ -159,7 +159,7 @@ struct RoadKey {
 }
 
 /// The sample times and road samples, and what they were made for.
-type RoadSlot = (RoadKey, Arc<[f64]>, Arc<[f64]>);
+type RoadSlot = (RoadKey, Arc<[f64]>, road::Samples);
 
 /// j_bound, keyed by what it depends on: the plant, the road model and the LQR's weighting.
 type BoundSlot = (
@@ -622,7 +622,7 @@ pub struct Job {
     lqr: LqrDesign,
     road_key: RoadKey,
     t: Arc<[f64]>,
-    zr: Arc<[f64]>,
+    zr: road::Samples,
     slots: Vec<LoopSlot>,
     wk: WkFilter,
     traces: Vec<Option<Arc<Trace>>>,

@@ -225,16 +225,47 @@ fn profile_samples(s: &Scenario) -> impl Iterator<Item = f64> + '_ {
     })
 }
 
-/// [`samples`] in one shared allocation: a bump or step without noise is written straight into it,
-/// not copied (a copy of a long run's samples costs as much as computing them, in first-touch page
-/// faults). The wasm build, whose size is budgeted and whose memory is reused, copies.
-pub fn shared_samples(s: &Scenario) -> std::sync::Arc<[f64]> {
-    match (s.road.kind, &s.noise) {
-        (RoadKind::Bump | RoadKind::Step, None) if cfg!(not(target_arch = "wasm32")) => {
-            profile_samples(s).collect()
+/// [`samples`] in one shared allocation, never copied (a copy of a long run's samples costs as much
+/// as computing them, in first-touch page faults). Natively, a bump without noise writes only the
+/// samples around it ([`bump_samples`]); the wasm build, whose size is budgeted and whose memory is
+/// reused, writes every sample.
+pub fn shared_samples(s: &Scenario) -> Samples {
+    let zr = match (s.road.kind, &s.noise) {
+        (RoadKind::Bump, None) if cfg!(not(target_arch = "wasm32")) => {
+            bump_samples(s).unwrap_or_else(|| profile_samples(s).collect())
         }
-        _ => samples(s).into(),
+        _ => samples(s),
+    };
+    std::sync::Arc::new(zr)
+}
+
+/// Road samples shared between the engine, its jobs and the analyses, never copied (a `Vec` in an
+/// `Arc`, so that zeroed memory is taken as it is).
+pub type Samples = std::sync::Arc<Vec<f64>>;
+
+/// A bump's samples written into zeroed memory, only around the bump: every other sample is +0.0,
+/// as [`bump`] gives it, and a long run's flat stretches are never written (a fresh page that is
+/// only read costs far less than one written). `None` where the window around the bump is not
+/// found safely: a start or period not finite, or times beyond 2^50 samples, where rounding could
+/// move a sample across the window's ends.
+fn bump_samples(s: &Scenario) -> Option<Vec<f64>> {
+    let n = s.steps() + 1;
+    let period = bump_period(&s.road);
+    // Two samples' margin on each side: below 2^50 samples, k·dt, start/dt and (start + period)/dt
+    // are each within far less than a sample of their exact values.
+    let first = s.road.start / s.dt - 2.0;
+    let end = (s.road.start + period) / s.dt + 2.0;
+    let limit = (1u64 << 50) as f64;
+    if !(first.is_finite() && end.is_finite() && period >= 0.0 && end < limit) {
+        return None;
     }
+    let window = (first.max(0.0) as usize).min(n)..(end.ceil() as usize).min(n);
+    // Zeroed memory, whose pages are not touched until used (`vec!` of 0.0 allocates it zeroed).
+    let mut zr = vec![0.0; n];
+    for k in window {
+        zr[k] = bump(&s.road, period, sample_time(k, s.dt));
+    }
+    Some(zr)
 }
 
 #[cfg(test)]
@@ -264,6 +295,44 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A bump written only around its window gives every bit of the samples, wherever the bump lies:
+    /// before the run, across its start or end, after it, vanishing, at odd steps and far starts.
+    #[test]
+    fn a_bump_written_around_its_window_gives_the_samples() {
+        let mut seen = 0;
+        for dt in [1e-3, 1e-4, 0.0137, 0.25] {
+            for start in [
+                -0.3,
+                0.0,
+                1e-3,
+                0.5 + 1e-9,
+                1.0,
+                4.99,
+                5.0,
+                7.0,
+                1e9,
+                1e12,
+                -1e12,
+            ] {
+                for (length, speed) in [(5.0, 54.0), (1e-300, 54.0), (0.0, 54.0), (80.0, 10.0)] {
+                    let mut s = Scenario {
+                        dt,
+                        ..Scenario::default()
+                    };
+                    s.road.start = start;
+                    s.road.length = length;
+                    s.road.speed_kmh = speed;
+                    let want: Vec<u64> = samples(&s).iter().map(|z| z.to_bits()).collect();
+                    let got: Vec<u64> = shared_samples(&s).iter().map(|z| z.to_bits()).collect();
+                    assert_eq!(got, want, "dt {dt}, start {start}, length {length}");
+                    seen += bump_samples(&s).is_some() as usize;
+                }
+            }
+        }
+        // The window is found for all but the starts beyond 2^50 samples.
+        assert!(seen >= 4 * 8 * 4, "{seen}");
     }
 
     #[test]

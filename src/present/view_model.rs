@@ -314,7 +314,7 @@ pub struct IncrementalSweep {
     base: Scenario,
     design: LqrDesign,
     /// The analysis' road and sample times (shared, not copied).
-    zr: Arc<[f64]>,
+    zr: crate::core::road::Samples,
     t: Arc<[f64]>,
     values: Vec<f64>,
     /// The points computed so far.

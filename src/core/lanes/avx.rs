@@ -26,15 +26,25 @@ struct SimLanes<const N: usize, const G: usize> {
     inv_dt: f64,
 }
 
+/// The outputs a run without traces takes: all but the force (the last).
+const LEAN_OUTPUTS: usize = 4;
+
+/// The lane groups that hold the state rows (0 … N−2); those after hold outputs only.
+const fn state_groups<const N: usize>() -> usize {
+    (N - 2) / L + 1
+}
+
 impl<const N: usize, const G: usize> SimLanes<N, G> {
-    fn new(d: &Discrete) -> Option<Self> {
+    /// The loop `d` with its first `outputs` outputs (5, or [`LEAN_OUTPUTS`] for a run without
+    /// traces, which then fits in fewer lane groups).
+    fn new(d: &Discrete, outputs: usize) -> Option<Self> {
         let sizes = d.phi.len() == N * N && d.gamma.len() == N && d.c.len() == 5 * N;
-        if d.n != N || !sizes || N + 4 > G * L {
+        if d.n != N || !sizes || outputs > 5 || N - 1 + outputs > G * L {
             return None;
         }
         let mut cols = [[[0.0; L]; G]; N];
         for (j, col) in cols.iter_mut().enumerate() {
-            for r in 0..N + 4 {
+            for r in 0..N - 1 + outputs {
                 col[r / L][r % L] = if r + 1 < N {
                     d.phi[r * N + j]
                 } else {
@@ -285,13 +295,15 @@ impl<const G: usize> Run<G> {
         let mut rest = zr[k] == 0.0 && z_next == 0.0;
         if rest {
             let rest_below = _mm256_set1_pd(REST_BELOW);
-            for (xg, bits) in x.iter().zip(&sim.state_bits) {
+            for (xg, bits) in x.iter().zip(&sim.state_bits).take(state_groups::<N>()) {
                 rest &= _mm256_movemask_pd(below(*xg, rest_below)) & bits == *bits;
             }
         }
         let v = _mm256_set1_pd((z_next - zr[k]) * sim.inv_dt);
         let tiny = _mm256_set1_pd(TINY);
-        for ((xg, a), gamma) in x.iter_mut().zip(&acc).zip(&sim.gamma) {
+        // The groups of outputs alone are left as they were: no state is read from them.
+        let state = x.iter_mut().zip(&acc).zip(&sim.gamma);
+        for ((xg, a), gamma) in state.take(state_groups::<N>()) {
             let next = _mm256_add_pd(*a, _mm256_mul_pd(load(gamma), v));
             *xg = if rest {
                 _mm256_setzero_pd()
@@ -374,7 +386,7 @@ unsafe fn go<const N: usize, const G: usize>(
     from: usize,
     trace: &mut Trace,
 ) -> Option<Option<Moments>> {
-    let sim = SimLanes::<N, G>::new(d)?;
+    let sim = SimLanes::<N, G>::new(d, 5)?;
     let lanes = match wk {
         Some(f) => Some(WkLanes::new(f)?),
         None => None,
@@ -397,6 +409,23 @@ unsafe fn go<const N: usize, const G: usize>(
 /// Runs `f` with the pass's order and lane groups for `d`, when the CPU has AVX2 and the pass
 /// specialises that order.
 macro_rules! by_order {
+    (lean: $d:expr, $f:ident ( $($arg:expr),* )) => {{
+        // The lane groups of N − 1 state rows and LEAN_OUTPUTS outputs.
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return None;
+        }
+        // SAFETY: AVX2 was detected above.
+        unsafe {
+            match $d.n {
+                5 => $f::<5, 2>($($arg),*),
+                6 => $f::<6, 3>($($arg),*),
+                7 => $f::<7, 3>($($arg),*),
+                8 => $f::<8, 3>($($arg),*),
+                9 => $f::<9, 3>($($arg),*),
+                _ => None,
+            }
+        }
+    }};
     ($d:expr, $f:ident ( $($arg:expr),* )) => {{
         if !std::arch::is_x86_feature_detected!("avx2") {
             return None;
@@ -615,7 +644,7 @@ unsafe fn lean<const N: usize, const G: usize>(
         band,
         tyre,
     } = *w;
-    let sim = SimLanes::<N, G>::new(d)?;
+    let sim = SimLanes::<N, G>::new(d, LEAN_OUTPUTS)?;
     let filter = WkLanes::new(wk)?;
     let len = zr.len();
     if from >= len {
@@ -681,7 +710,7 @@ pub(super) fn figures(
     w: &Window,
     scratch: &mut Scratch,
 ) -> Option<Lean> {
-    by_order!(d, lean(d, wk, zr, w, scratch))
+    by_order!(lean: d, lean(d, wk, zr, w, scratch))
 }
 
 #[cfg(test)]
@@ -698,7 +727,7 @@ mod tests {
         zr: &[f64],
         steps: std::ops::Range<usize>,
     ) -> Option<()> {
-        let sim = SimLanes::<N, G>::new(d)?;
+        let sim = SimLanes::<N, G>::new(d, 5)?;
         let mut whole = Trace::default();
         let mut out = Signals::<N>::new(&mut whole.signals, zr.len());
         let rest = [_mm256_setzero_pd(); G];
