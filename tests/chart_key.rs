@@ -71,7 +71,9 @@ fn road_time_poles_and_stability_change_the_charts_that_draw_them() {
     let a = paper();
     let (t0, p0) = keys(&a);
     let mut b = a.clone();
-    Arc::make_mut(&mut b.road)[100] += 1e-9;
+    let mut road = b.road.to_vec();
+    road[100] += 1e-9;
+    b.road = Arc::new(road.into());
     let (t1, p1) = keys(&b);
     assert!(
         t1.iter().zip(&t0).all(|(x, y)| x != y),

@@ -792,7 +792,7 @@ fn zeroed(mut a: Analysis) -> Analysis {
             sig.iter_mut().for_each(|v| *v = 0.0);
         }
     }
-    a.road = vec![0.0; a.road.len()].into();
+    a.road = std::sync::Arc::new(vec![0.0; a.road.len()].into());
     a
 }
 
@@ -877,7 +877,7 @@ fn every_chart_survives_tiny_areas_and_flat_data() {
 fn an_empty_analysis_draws_empty_axes() {
     let mut a = paper();
     a.t = Vec::new().into();
-    a.road = Vec::new().into();
+    a.road = std::sync::Arc::new(Vec::new().into());
     for s in &mut a.suspensions {
         s.trace = Default::default();
         s.pole_zero.poles.clear();

@@ -439,7 +439,10 @@ impl Moments {
         let v2 = v * v;
         self.s2 += v2;
         self.s4 += v2 * v2;
-        self.peak = self.peak.max(v.abs());
+        // As `self.peak.max(v.abs())` (a NaN never counts) for a peak that is never NaN or −0.0
+        // (it starts at +0.0 and only takes |v|), in one comparison.
+        let a = v.abs();
+        self.peak = if a > self.peak { a } else { self.peak };
         self.count += 1;
     }
 

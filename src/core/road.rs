@@ -230,25 +230,57 @@ fn profile_samples(s: &Scenario) -> impl Iterator<Item = f64> + '_ {
 /// samples around it ([`bump_samples`]); the wasm build, whose size is budgeted and whose memory is
 /// reused, writes every sample.
 pub fn shared_samples(s: &Scenario) -> Samples {
-    let zr = match (s.road.kind, &s.noise) {
-        (RoadKind::Bump, None) if cfg!(not(target_arch = "wasm32")) => {
-            bump_samples(s).unwrap_or_else(|| profile_samples(s).collect())
-        }
-        _ => samples(s),
+    let bump = match (s.road.kind, &s.noise) {
+        (RoadKind::Bump, None) if cfg!(not(target_arch = "wasm32")) => bump_samples(s),
+        _ => None,
     };
-    std::sync::Arc::new(zr)
+    let road = match bump {
+        Some((values, flat_from)) => RoadSamples { values, flat_from },
+        None => samples(s).into(),
+    };
+    std::sync::Arc::new(road)
 }
 
-/// Road samples shared between the engine, its jobs and the analyses, never copied (a `Vec` in an
-/// `Arc`, so that zeroed memory is taken as it is).
-pub type Samples = std::sync::Arc<Vec<f64>>;
+/// Road samples shared between the engine, its jobs and the analyses, never copied.
+pub type Samples = std::sync::Arc<RoadSamples>;
 
-/// A bump's samples written into zeroed memory, only around the bump: every other sample is +0.0,
+/// The road at every sample (a slice through `Deref`), and the index from which every sample is
+/// +0.0, so that a pass can leave that stretch of memory unread.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RoadSamples {
+    values: Vec<f64>,
+    flat_from: usize,
+}
+
+impl RoadSamples {
+    /// Every sample from this index on is +0.0 (the length where that is not known).
+    pub fn flat_from(&self) -> usize {
+        self.flat_from
+    }
+}
+
+impl From<Vec<f64>> for RoadSamples {
+    /// Samples whose flat end is not known.
+    fn from(values: Vec<f64>) -> RoadSamples {
+        let flat_from = values.len();
+        RoadSamples { values, flat_from }
+    }
+}
+
+impl std::ops::Deref for RoadSamples {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        &self.values
+    }
+}
+
+/// A bump's samples written into zeroed memory, only around the bump (and the end of that window,
+/// from which every sample is +0.0): every other sample is +0.0,
 /// as [`bump`] gives it, and a long run's flat stretches are never written (a fresh page that is
 /// only read costs far less than one written). `None` where the window around the bump is not
 /// found safely: a start or period not finite, or times beyond 2^50 samples, where rounding could
 /// move a sample across the window's ends.
-fn bump_samples(s: &Scenario) -> Option<Vec<f64>> {
+fn bump_samples(s: &Scenario) -> Option<(Vec<f64>, usize)> {
     let n = s.steps() + 1;
     let period = bump_period(&s.road);
     // Two samples' margin on each side: below 2^50 samples, k·dt, start/dt and (start + period)/dt
@@ -262,10 +294,11 @@ fn bump_samples(s: &Scenario) -> Option<Vec<f64>> {
     let window = (first.max(0.0) as usize).min(n)..(end.ceil() as usize).min(n);
     // Zeroed memory, whose pages are not touched until used (`vec!` of 0.0 allocates it zeroed).
     let mut zr = vec![0.0; n];
+    let flat_from = window.end;
     for k in window {
         zr[k] = bump(&s.road, period, sample_time(k, s.dt));
     }
-    Some(zr)
+    Some((zr, flat_from))
 }
 
 #[cfg(test)]
@@ -325,8 +358,12 @@ mod tests {
                     s.road.length = length;
                     s.road.speed_kmh = speed;
                     let want: Vec<u64> = samples(&s).iter().map(|z| z.to_bits()).collect();
-                    let got: Vec<u64> = shared_samples(&s).iter().map(|z| z.to_bits()).collect();
+                    let shared = shared_samples(&s);
+                    let got: Vec<u64> = shared.iter().map(|z| z.to_bits()).collect();
                     assert_eq!(got, want, "dt {dt}, start {start}, length {length}");
+                    // Every sample from `flat_from` on is +0.0.
+                    assert!(shared.flat_from() <= got.len());
+                    assert!(got[shared.flat_from()..].iter().all(|b| *b == 0));
                     seen += bump_samples(&s).is_some() as usize;
                 }
             }

@@ -2,14 +2,12 @@
 
 use std::arch::x86_64::{
     __m256d, _mm256_add_pd, _mm256_andnot_pd, _mm256_castpd256_pd128, _mm256_cmp_pd,
-    _mm256_extractf128_pd, _mm256_loadu_pd, _mm256_max_pd, _mm256_min_pd, _mm256_movemask_pd,
-    _mm256_mul_pd, _mm256_permute4x64_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd,
-    _mm_cvtsd_f64, _mm_unpackhi_pd, _CMP_LT_OQ,
+    _mm256_extractf128_pd, _mm256_loadu_pd, _mm256_movemask_pd, _mm256_mul_pd,
+    _mm256_permute4x64_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd, _mm_cvtsd_f64,
+    _mm_unpackhi_pd, _CMP_LT_OQ,
 };
 
-use super::blocks::{self, Summary};
-use crate::core::comfort::{spring_force, Moments, WkFilter};
-use crate::core::metrics::StepMetrics;
+use crate::core::comfort::{Moments, WkFilter};
 use crate::core::simulate::{Discrete, Trace, REST_BELOW, TINY};
 use crate::core::Output;
 
@@ -251,7 +249,7 @@ impl<const G: usize> Run<G> {
     /// rows, and whether a next step exists.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    unsafe fn advance<const N: usize, const WK: bool, S: Sink<G>>(
+    unsafe fn advance<const N: usize, const WK: bool, const FLAT: bool, S: Sink<G>>(
         &mut self,
         sim: &SimLanes<N, G>,
         wk: Option<&WkLanes>,
@@ -260,6 +258,8 @@ impl<const G: usize> Run<G> {
         k: usize,
         sink: &mut S,
     ) -> ([__m256d; G], bool) {
+        // `FLAT`: the road is +0.0 at k and after, and its samples are not read.
+        let z = |i: usize| if FLAT { 0.0 } else { zr[i] };
         let x = &mut self.x;
         // -0.0 is the identity of addition, as in `Iterator::sum`.
         let mut acc = [_mm256_set1_pd(-0.0); G];
@@ -267,7 +267,7 @@ impl<const G: usize> Run<G> {
             let b = if j + 1 < N {
                 spread(x[j / L], j % L)
             } else {
-                _mm256_set1_pd(zr[k])
+                _mm256_set1_pd(z(k))
             };
             for (a, p) in acc.iter_mut().zip(&sim.cols[j]) {
                 *a = _mm256_add_pd(*a, _mm256_mul_pd(load(p), b));
@@ -287,19 +287,20 @@ impl<const G: usize> Run<G> {
                 self.moments.add(self.filter.output(f));
             }
         }
-        let Some(&z_next) = zr.get(k + 1) else {
+        if k + 1 >= zr.len() {
             return (acc, false);
-        };
+        }
+        let (z_now, z_next) = (z(k), z(k + 1));
         // At rest (see `Discrete::run`): the road flat at zero and every state row below
         // REST_BELOW.
-        let mut rest = zr[k] == 0.0 && z_next == 0.0;
+        let mut rest = z_now == 0.0 && z_next == 0.0;
         if rest {
             let rest_below = _mm256_set1_pd(REST_BELOW);
             for (xg, bits) in x.iter().zip(&sim.state_bits).take(state_groups::<N>()) {
                 rest &= _mm256_movemask_pd(below(*xg, rest_below)) & bits == *bits;
             }
         }
-        let v = _mm256_set1_pd((z_next - zr[k]) * sim.inv_dt);
+        let v = _mm256_set1_pd((z_next - z_now) * sim.inv_dt);
         let tiny = _mm256_set1_pd(TINY);
         // The groups of outputs alone are left as they were: no state is read from them.
         let state = x.iter_mut().zip(&acc).zip(&sim.gamma);
@@ -316,14 +317,17 @@ impl<const G: usize> Run<G> {
 }
 
 /// The pass itself (see the module docs) over the steps `steps`, from the state `x`; `wk` is `Some`
-/// when `WK` (and then `steps` starts at 0).
+/// when `WK` (and then `steps` starts at 0). Every sample of `zr` from `flat_from` on is +0.0, and
+/// is not read.
 ///
 /// Safety: the CPU must have AVX2.
 #[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
 unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
     sim: &SimLanes<N, G>,
     wk: Option<&WkLanes>,
     zr: &[f64],
+    flat_from: usize,
     from: usize,
     steps: std::ops::Range<usize>,
     x: [__m256d; G],
@@ -351,13 +355,16 @@ unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
     // its input is the body acceleration of step 0, ±0, and its state and output stay +0.0 (each
     // of their sums starts from +0.0 and adds ±0 terms). Steps 1 … quiet − 1 repeat step 0's rows.
     let quiet = match k {
-        0 => zr.iter().position(|z| z.to_bits() != 0).unwrap_or(zr.len()),
+        0 => zr[..flat_from.min(zr.len())]
+            .iter()
+            .position(|z| z.to_bits() != 0)
+            .unwrap_or(zr.len()),
         _ => 0,
     }
     .saturating_sub(1)
     .min(steps.end);
     if quiet > 1 {
-        let (rows, _) = run.advance::<N, WK, S>(sim, wk, zr, from, 0, sink);
+        let (rows, _) = run.advance::<N, WK, false, S>(sim, wk, zr, from, 0, sink);
         for q in 1..quiet {
             sink.step(q, &run.x, &rows);
             if WK && q >= from {
@@ -366,8 +373,18 @@ unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
         }
         k = quiet;
     }
+    debug_assert!(zr[flat_from.min(zr.len())..]
+        .iter()
+        .all(|z| z.to_bits() == 0));
+    while k < steps.end.min(flat_from) {
+        let (_, more) = run.advance::<N, WK, false, S>(sim, wk, zr, from, k, sink);
+        if !more {
+            return WK.then_some(run.moments);
+        }
+        k += 1;
+    }
     while k < steps.end {
-        let (_, more) = run.advance::<N, WK, S>(sim, wk, zr, from, k, sink);
+        let (_, more) = run.advance::<N, WK, true, S>(sim, wk, zr, from, k, sink);
         if !more {
             break;
         }
@@ -397,8 +414,8 @@ unsafe fn go<const N: usize, const G: usize>(
     // SAFETY: the caller guarantees AVX2, the one feature `pass` enables.
     let moments = unsafe {
         match &lanes {
-            Some(f) => pass::<N, G, true, _>(&sim, Some(f), zr, from, 0..len, x, &mut out),
-            None => pass::<N, G, false, _>(&sim, None, zr, from, 0..len, x, &mut out),
+            Some(f) => pass::<N, G, true, _>(&sim, Some(f), zr, len, from, 0..len, x, &mut out),
+            None => pass::<N, G, false, _>(&sim, None, zr, len, from, 0..len, x, &mut out),
         }
     };
     // SAFETY: the pass wrote every sample 0 … len−1 (it breaks after writing the last).
@@ -444,6 +461,9 @@ macro_rules! by_order {
     }};
 }
 
+mod lean;
+pub(crate) use lean::{figures, Scratch, Window};
+
 pub(super) fn run(
     d: &Discrete,
     wk: Option<&WkFilter>,
@@ -454,267 +474,9 @@ pub(super) fn run(
     by_order!(d, go(d, wk, zr, from, trace))
 }
 
-/// What a run without traces keeps of one suspension ([`super::JobState::figures`]).
-#[derive(Debug, Clone)]
-pub(crate) struct Lean {
-    /// The step figures of [`Output::PAPER`], in its order.
-    pub metrics: [StepMetrics; 3],
-    /// The weighted moments from sample `from` on.
-    pub moments: Moments,
-    /// The largest |travel| over every sample (as `metrics::max_abs`).
-    pub working_space: f64,
-    /// The sum of `comfort::spring_force` over the samples from `from` on, in order from
-    /// `Iterator::sum`'s first value (the tyre load's first pass).
-    pub force_sum: f64,
-}
-
-/// The buffers of a run without traces, kept from one suspension to the next (first-touch page
-/// faults are a large part of its time).
-#[derive(Debug, Clone, Default)]
-pub(crate) struct Scratch {
-    /// The tyre deflection at every sample of the last suspension (the tyre load's variance needs
-    /// it after the mean).
-    pub tyre_defl: Vec<f64>,
-    /// Per block: the least and the largest value, per output.
-    blocks: Vec<[[f64; 3]; 2]>,
-    /// Per block, the state at its start (the first G lane groups).
-    starts: Vec<[[f64; L]; 4]>,
-}
-
-/// The lane groups that hold the rows of [`Output::PAPER`] (rows N−1 … N+1): `groups::<N>()` of
-/// them from `first_group::<N>()`, at most two.
-const fn first_group<const N: usize>() -> usize {
-    (N - 1) / L
-}
-const fn groups<const N: usize>() -> usize {
-    (N + 1) / L - (N - 1) / L + 1
-}
-
-/// The summaries of a run without traces: every sample's tyre deflection, the largest |travel|, and
-/// from sample `from` on the spring force's sum and, per block of [`blocks::block_size`] samples,
-/// the state at the block's start and the least and the largest y of each output of
-/// [`Output::PAPER`] (NaN never counts, as in `metrics`).
-struct Summaries<'a, const N: usize, const G: usize> {
-    from: usize,
-    last: usize,
-    /// The block size less one (a power of two less one).
-    mask: usize,
-    travel: __m256d,
-    tyre_defl: &'a mut Vec<f64>,
-    /// The tyre's stiffness and damping, and the sum of the spring force from `from` on.
-    tyre: (f64, f64),
-    force_sum: f64,
-    y0: [__m256d; 2],
-    yf: [__m256d; 2],
-    lo: [__m256d; 2],
-    hi: [__m256d; 2],
-    blocks: &'a mut Vec<[[f64; 3]; 2]>,
-    starts: &'a mut Vec<[[f64; L]; 4]>,
-}
-
-/// Lanes `r0 … r0+2` of the groups `v` (row r in group r / L, lane r % L).
-#[inline(always)]
-unsafe fn paper_lanes<const N: usize>(v: &[__m256d; 2]) -> [f64; 3] {
-    let mut out = [0.0; 3];
-    for (o, value) in out.iter_mut().enumerate() {
-        let r = N - 1 + o - first_group::<N>() * L;
-        *value = get(v[r / L], r % L);
-    }
-    out
-}
-
-impl<'a, const N: usize, const G: usize> Summaries<'a, N, G> {
-    unsafe fn new(len: usize, from: usize, tyre: (f64, f64), scratch: &'a mut Scratch) -> Self {
-        let size = blocks::block_size(len.saturating_sub(from));
-        let blocks = len.saturating_sub(from).div_ceil(size);
-        let Scratch {
-            tyre_defl,
-            blocks: summaries,
-            starts,
-        } = scratch;
-        tyre_defl.clear();
-        tyre_defl.reserve(len);
-        summaries.clear();
-        summaries.reserve(blocks);
-        starts.clear();
-        starts.reserve(blocks);
-        Summaries {
-            from,
-            last: len.saturating_sub(1),
-            mask: size - 1,
-            travel: _mm256_setzero_pd(),
-            tyre_defl,
-            tyre,
-            force_sum: std::iter::empty::<f64>().sum(),
-            y0: [_mm256_setzero_pd(); 2],
-            yf: [_mm256_setzero_pd(); 2],
-            lo: [_mm256_set1_pd(f64::INFINITY); 2],
-            hi: [_mm256_set1_pd(f64::NEG_INFINITY); 2],
-            blocks: summaries,
-            starts,
-        }
-    }
-}
-
-impl<const N: usize, const G: usize> Sink<G> for Summaries<'_, N, G> {
-    #[inline(always)]
-    unsafe fn step(&mut self, k: usize, x: &[__m256d; G], rows: &[__m256d; G]) {
-        let t = N - 1 + Output::Travel.index();
-        let abs = |v: __m256d| _mm256_andnot_pd(_mm256_set1_pd(-0.0), v);
-        // As `if d > m { d } else { m }`: MAXPD returns its second operand unless the first is larger.
-        self.travel = _mm256_max_pd(abs(rows[t / L]), self.travel);
-        let r = N - 1 + Output::TyreDefl.index();
-        let x3 = get(rows[r / L], r % L);
-        // SAFETY: `new` reserved room for every sample, and k is one (the trait's contract).
-        unsafe { self.tyre_defl.as_mut_ptr().add(k).write(x3) };
-        if k < self.from {
-            return;
-        }
-        self.force_sum += spring_force(self.tyre, x3);
-        let g0 = first_group::<N>();
-        if k == self.from {
-            self.y0[..groups::<N>()].copy_from_slice(&rows[g0..g0 + groups::<N>()]);
-        }
-        if (k - self.from) & self.mask == 0 {
-            let mut start = [[0.0; L]; 4];
-            for (s, v) in start.iter_mut().zip(x) {
-                *s = lanes_of(*v);
-            }
-            self.starts.push(start);
-        }
-        for g in 0..groups::<N>() {
-            let y = rows[g0 + g];
-            // MINPD returns its second operand unless the first is smaller, MAXPD unless it is
-            // larger: a NaN never counts.
-            self.lo[g] = _mm256_min_pd(y, self.lo[g]);
-            self.hi[g] = _mm256_max_pd(y, self.hi[g]);
-        }
-        if k == self.last {
-            self.yf[..groups::<N>()].copy_from_slice(&rows[g0..g0 + groups::<N>()]);
-        }
-        if (k - self.from) & self.mask == self.mask || k == self.last {
-            self.blocks
-                .push([paper_lanes::<N>(&self.lo), paper_lanes::<N>(&self.hi)]);
-            self.lo = [_mm256_set1_pd(f64::INFINITY); 2];
-            self.hi = [_mm256_set1_pd(f64::NEG_INFINITY); 2];
-        }
-    }
-}
-
-/// The outputs of [`Output::PAPER`] over one block, re-simulated from the state at its start.
-struct Block<const N: usize> {
-    values: [Vec<f64>; 3],
-}
-
-impl<const N: usize, const G: usize> Sink<G> for Block<N> {
-    #[inline(always)]
-    unsafe fn step(&mut self, _: usize, _: &[__m256d; G], rows: &[__m256d; G]) {
-        for (o, values) in self.values.iter_mut().enumerate() {
-            let r = N - 1 + o;
-            values.push(get(rows[r / L], r % L));
-        }
-    }
-}
-
-/// What the figures of a run without traces are taken for.
-pub(crate) struct Window<'a> {
-    /// The first sample of the disturbance (y0's).
-    pub from: usize,
-    /// Sample k's time.
-    pub time: &'a dyn Fn(usize) -> f64,
-    /// The settling band.
-    pub band: f64,
-    /// The tyre's stiffness and damping (`comfort::spring_force`).
-    pub tyre: (f64, f64),
-}
-
-/// The figures of a run without traces for order `N` (see [`Lean`]).
-///
-/// Safety: the CPU must have AVX2.
-unsafe fn lean<const N: usize, const G: usize>(
-    d: &Discrete,
-    wk: &WkFilter,
-    zr: &[f64],
-    w: &Window,
-    scratch: &mut Scratch,
-) -> Option<Lean> {
-    let Window {
-        from,
-        time,
-        band,
-        tyre,
-    } = *w;
-    let sim = SimLanes::<N, G>::new(d, LEAN_OUTPUTS)?;
-    let filter = WkLanes::new(wk)?;
-    let len = zr.len();
-    if from >= len {
-        return None;
-    }
-    let mut sums = Summaries::<N, G>::new(len, from, tyre, scratch);
-    let x = [_mm256_setzero_pd(); G];
-    // SAFETY: the caller guarantees AVX2.
-    let moments =
-        unsafe { pass::<N, G, true, _>(&sim, Some(&filter), zr, from, 0..len, x, &mut sums)? };
-    // SAFETY: the pass wrote every sample 0 … len−1.
-    unsafe { sums.tyre_defl.set_len(len) };
-    let (y0, yf) = (paper_lanes::<N>(&sums.y0), paper_lanes::<N>(&sums.yf));
-    // Blocks re-simulated so far (the peak, rise and settling of the three outputs are mostly in
-    // the same few).
-    let mut done: Vec<(usize, [Vec<f64>; 3])> = Vec::new();
-    let metrics = std::array::from_fn(|o| {
-        let column = |i: usize| -> Vec<f64> { sums.blocks.iter().map(|b| b[i][o]).collect() };
-        let size = sums.mask + 1;
-        let summary = Summary {
-            from,
-            len,
-            size,
-            y0: y0[o],
-            yf: yf[o],
-            lo: &column(0),
-            hi: &column(1),
-        };
-        let mut samples = |b: usize| -> Vec<f64> {
-            if let Some((_, v)) = done.iter().find(|(i, _)| *i == b) {
-                return v[o].clone();
-            }
-            let start = from + b * size;
-            let end = (start + size).min(len);
-            let mut x = [_mm256_setzero_pd(); G];
-            for (v, s) in x.iter_mut().zip(&sums.starts[b]) {
-                *v = load(s);
-            }
-            let mut block = Block::<N> {
-                values: std::array::from_fn(|_| Vec::with_capacity(end - start)),
-            };
-            // SAFETY: the caller guarantees AVX2.
-            unsafe { pass::<N, G, false, _>(&sim, None, zr, from, start..end, x, &mut block) };
-            debug_assert_eq!(block.values[o].len(), end - start);
-            let v = block.values[o].clone();
-            done.push((b, block.values));
-            v
-        };
-        blocks::step_metrics(&summary, time, band, &mut samples)
-    });
-    Some(Lean {
-        metrics,
-        moments,
-        working_space: get(sums.travel, (N - 1 + Output::Travel.index()) % L),
-        force_sum: sums.force_sum,
-    })
-}
-
-pub(super) fn figures(
-    d: &Discrete,
-    wk: &WkFilter,
-    zr: &[f64],
-    w: &Window,
-    scratch: &mut Scratch,
-) -> Option<Lean> {
-    by_order!(lean: d, lean(d, wk, zr, w, scratch))
-}
-
 #[cfg(test)]
 mod tests {
+    use super::lean::Block;
     use super::*;
     use crate::core::road;
     use crate::core::scenario::Scenario;
@@ -731,12 +493,13 @@ mod tests {
         let mut whole = Trace::default();
         let mut out = Signals::<N>::new(&mut whole.signals, zr.len());
         let rest = [_mm256_setzero_pd(); G];
-        pass::<N, G, false, _>(&sim, None, zr, 0, 0..zr.len(), rest, &mut out);
+        let len = zr.len();
+        pass::<N, G, false, _>(&sim, None, zr, len, 0, 0..len, rest, &mut out);
         out.finish(zr.len());
         let mut block = Block::<N> {
             values: Default::default(),
         };
-        pass::<N, G, false, _>(&sim, None, zr, 0, steps.clone(), rest, &mut block);
+        pass::<N, G, false, _>(&sim, None, zr, zr.len(), 0, steps.clone(), rest, &mut block);
         for (o, values) in block.values.iter().enumerate() {
             let want = &whole.signals[o][steps.clone()];
             assert_eq!(values.len(), want.len());

@@ -9,7 +9,9 @@
 //! dependency chain overlaps the simulation's, and the weighted signal is never stored.
 //!
 //! Steps from rest over a road of +0.0 (before a bump) repeat the first step's rows, bit for bit,
-//! and are not computed.
+//! and are not computed. Where the road is known to be +0.0 from some sample on (after a bump,
+//! [`RoadSamples::flat_from`]), a run without traces takes +0.0 there and leaves those samples'
+//! memory unread: a long run's first touch of it would cost more than the steps.
 //!
 //! A run without traces (`sprung metrics`, [`JobState::figures`]) stores none of the five signals:
 //! the pass keeps, per block of samples, the least and the largest value of the paper's outputs and
@@ -22,6 +24,7 @@
 
 use crate::core::comfort::{Comfort, Moments, WkFilter};
 use crate::core::metrics::StepMetrics;
+use crate::core::road::RoadSamples;
 use crate::core::scenario::Scenario;
 use crate::core::simulate::{Discrete, Trace};
 
@@ -118,7 +121,7 @@ impl JobState {
         s: &Scenario,
         d: &Discrete,
         wk: &WkFilter,
-        zr: &[f64],
+        zr: &RoadSamples,
     ) -> bool {
         #[cfg(target_arch = "x86_64")]
         {
@@ -167,7 +170,7 @@ impl JobState {
         s: &Scenario,
         d: &Discrete,
         wk: &WkFilter,
-        zr: &[f64],
+        zr: &RoadSamples,
     ) -> Option<WithoutTrace> {
         let dt = s.dt;
         let time = move |k: usize| crate::core::road::sample_time(k, dt);
@@ -177,6 +180,7 @@ impl JobState {
         let tyre = (plant.tyre_stiffness, plant.tyre_damping);
         let window = avx::Window {
             from,
+            flat_from: zr.flat_from(),
             time: &time,
             band: s.settling_band,
             tyre,
@@ -358,8 +362,11 @@ mod tests {
         let mut seen = 0;
         // One set of buffers for every run, as in a job.
         let mut scratch = avx::Scratch::default();
+        let mut flat = 0;
         for s in &cases {
-            let zr = road::samples(s);
+            // Natively, a bump's samples are +0.0 from `flat_from` on, which the pass does not read.
+            let zr = road::shared_samples(s);
+            flat += (zr.flat_from() < zr.len()) as usize;
             let wk = WkFilter::new(s.dt).expect("dt");
             let dt = s.dt;
             let t: Vec<f64> = (0..zr.len()).map(|k| road::sample_time(k, dt)).collect();
@@ -371,6 +378,7 @@ mod tests {
                         let tyre = [(s.vehicle.tyre_stiffness, 0.0), (2e5, -35.0)][from % 2];
                         let window = avx::Window {
                             from,
+                            flat_from: zr.flat_from(),
                             time: &time,
                             band,
                             tyre,
@@ -404,6 +412,7 @@ mod tests {
                 // A first sample beyond the last (which `index_before_by` never gives) has no figures.
                 let beyond = avx::Window {
                     from: zr.len(),
+                    flat_from: zr.len(),
                     time: &|k| k as f64,
                     band: 0.02,
                     tyre: (1.0, 0.0),
@@ -413,6 +422,10 @@ mod tests {
             }
         }
         assert!(seen > 0 || !avx2());
+        assert!(
+            flat > 0 || cfg!(target_arch = "wasm32"),
+            "no road with a flat end"
+        );
     }
 
     #[test]
@@ -555,8 +568,14 @@ mod tests {
             for start in [0.0, 0.0105, 1.0] {
                 let from = crate::core::metrics::index_before(&t, start);
                 for band in [0.02, 0.0] {
+                    // The road is +0.0 after its last sample of other bits (and not read there).
+                    let flat_from = zr
+                        .iter()
+                        .rposition(|z| z.to_bits() != 0)
+                        .map_or(0, |i| i + 1);
                     let window = avx::Window {
                         from,
+                        flat_from,
                         time: &|k| t[k],
                         band,
                         tyre: (1.0, 0.0),
