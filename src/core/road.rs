@@ -230,15 +230,13 @@ fn profile_samples(s: &Scenario) -> impl Iterator<Item = f64> + '_ {
 /// samples around it ([`bump_samples`]); the wasm build, whose size is budgeted and whose memory is
 /// reused, writes every sample.
 pub fn shared_samples(s: &Scenario) -> Samples {
-    let bump = match (s.road.kind, &s.noise) {
-        (RoadKind::Bump, None) if cfg!(not(target_arch = "wasm32")) => bump_samples(s),
-        _ => None,
-    };
-    let road = match bump {
-        Some((values, flat_from)) => RoadSamples { values, flat_from },
-        None => samples(s).into(),
-    };
-    std::sync::Arc::new(road)
+    #[cfg(not(target_arch = "wasm32"))]
+    if let (RoadKind::Bump, None) = (s.road.kind, &s.noise) {
+        if let Some((values, flat_from)) = bump_samples(s) {
+            return std::sync::Arc::new(RoadSamples { values, flat_from });
+        }
+    }
+    std::sync::Arc::new(samples(s).into())
 }
 
 /// Road samples shared between the engine, its jobs and the analyses, never copied.
@@ -246,7 +244,7 @@ pub type Samples = std::sync::Arc<RoadSamples>;
 
 /// The road at every sample (a slice through `Deref`), and the index from which every sample is
 /// +0.0, so that a pass can leave that stretch of memory unread.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Clone, Default, PartialEq)]
 pub struct RoadSamples {
     values: Vec<f64>,
     flat_from: usize,
@@ -256,6 +254,13 @@ impl RoadSamples {
     /// Every sample from this index on is +0.0 (the length where that is not known).
     pub fn flat_from(&self) -> usize {
         self.flat_from
+    }
+}
+
+impl std::fmt::Debug for RoadSamples {
+    /// As the samples' slice.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.values.fmt(f)
     }
 }
 
@@ -280,6 +285,7 @@ impl std::ops::Deref for RoadSamples {
 /// only read costs far less than one written). `None` where the window around the bump is not
 /// found safely: a start or period not finite, or times beyond 2^50 samples, where rounding could
 /// move a sample across the window's ends.
+#[cfg(not(target_arch = "wasm32"))]
 fn bump_samples(s: &Scenario) -> Option<(Vec<f64>, usize)> {
     let n = s.steps() + 1;
     let period = bump_period(&s.road);

@@ -31,6 +31,7 @@ const LEAN_OUTPUTS: usize = 4;
 const fn state_groups<const N: usize>() -> usize {
     (N - 2) / L + 1
 }
+const _: () = assert!(state_groups::<9>() == 2, "lean's STATE_GROUPS");
 
 impl<const N: usize, const G: usize> SimLanes<N, G> {
     /// The loop `d` with its first `outputs` outputs (5, or [`LEAN_OUTPUTS`] for a run without

@@ -35,9 +35,12 @@ pub(crate) struct Scratch {
     pub tyre_defl: Vec<f64>,
     /// Per block: the least and the largest value, per output.
     blocks: Vec<[[f64; 3]; 2]>,
-    /// Per block, the state at its start (the first G lane groups).
-    starts: Vec<[[f64; L]; 4]>,
+    /// Per block, the state at its start: its groups of state rows.
+    starts: Vec<[[f64; L]; STATE_GROUPS]>,
 }
+
+/// The most lane groups of state rows (order 9's 8 state rows; see `state_groups`).
+const STATE_GROUPS: usize = 2;
 
 /// The lane groups that hold the rows of [`Output::PAPER`] (rows N−1 … N+1): `groups::<N>()` of
 /// them from `first_group::<N>()`, at most two.
@@ -67,7 +70,7 @@ struct Summaries<'a, const N: usize, const G: usize> {
     lo: [__m256d; 2],
     hi: [__m256d; 2],
     blocks: &'a mut Vec<[[f64; 3]; 2]>,
-    starts: &'a mut Vec<[[f64; L]; 4]>,
+    starts: &'a mut Vec<[[f64; L]; STATE_GROUPS]>,
 }
 
 /// Lanes `r0 … r0+2` of the groups `v` (row r in group r / L, lane r % L).
@@ -134,7 +137,7 @@ impl<const N: usize, const G: usize> Sink<G> for Summaries<'_, N, G> {
             self.y0[..groups::<N>()].copy_from_slice(&rows[g0..g0 + groups::<N>()]);
         }
         if (k - self.from) & self.mask == 0 {
-            let mut start = [[0.0; L]; 4];
+            let mut start = [[0.0; L]; STATE_GROUPS];
             for (s, v) in start.iter_mut().zip(x) {
                 *s = lanes_of(*v);
             }
