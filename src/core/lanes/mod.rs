@@ -263,6 +263,8 @@ pub(crate) fn run_into(
 mod avx;
 #[cfg(target_arch = "x86_64")]
 mod blocks;
+#[cfg(target_arch = "x86_64")]
+mod huge;
 
 #[cfg(test)]
 mod tests {

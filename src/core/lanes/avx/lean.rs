@@ -6,6 +6,7 @@ use std::arch::x86_64::{
 };
 
 use super::super::blocks::{self, Summary};
+use super::super::huge::Buffer;
 use super::{get, lanes_of, load, pass, SimLanes, Sink, WkLanes, L, LEAN_OUTPUTS};
 use crate::core::comfort::{spring_force, Moments, WkFilter};
 use crate::core::metrics::StepMetrics;
@@ -31,8 +32,8 @@ pub(crate) struct Lean {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Scratch {
     /// The tyre deflection at every sample of the last suspension (the tyre load's variance needs
-    /// it after the mean).
-    pub tyre_defl: Vec<f64>,
+    /// it after the mean); a long run's in huge pages where the kernel gives them.
+    pub tyre_defl: Buffer,
     /// Per block: the least and the largest value, per output.
     blocks: Vec<[[f64; 3]; 2]>,
     /// Per block, the state at its start: its groups of state rows.
@@ -61,7 +62,7 @@ struct Summaries<'a, const N: usize, const G: usize> {
     /// The block size less one (a power of two less one).
     mask: usize,
     travel: __m256d,
-    tyre_defl: &'a mut Vec<f64>,
+    tyre_defl: &'a mut Buffer,
     /// The tyre's stiffness and damping, and the sum of the spring force from `from` on.
     tyre: (f64, f64),
     force_sum: f64,
@@ -93,8 +94,7 @@ impl<'a, const N: usize, const G: usize> Summaries<'a, N, G> {
             blocks: summaries,
             starts,
         } = scratch;
-        tyre_defl.clear();
-        tyre_defl.reserve(len);
+        tyre_defl.clear_with_room(len);
         summaries.clear();
         summaries.reserve(blocks);
         starts.clear();
