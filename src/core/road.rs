@@ -244,7 +244,7 @@ pub type Samples = std::sync::Arc<RoadSamples>;
 
 /// The road at every sample (a slice through `Deref`), and the index from which every sample is
 /// +0.0, so that a pass can leave that stretch of memory unread.
-#[derive(Clone, Default, PartialEq)]
+#[derive(Clone, Default)]
 pub struct RoadSamples {
     values: Vec<f64>,
     flat_from: usize,
@@ -254,6 +254,13 @@ impl RoadSamples {
     /// Every sample from this index on is +0.0 (the length where that is not known).
     pub fn flat_from(&self) -> usize {
         self.flat_from
+    }
+}
+
+impl PartialEq for RoadSamples {
+    /// The samples alone (where their flat end is known is not part of them).
+    fn eq(&self, other: &Self) -> bool {
+        self.values == other.values
     }
 }
 
@@ -283,8 +290,8 @@ impl std::ops::Deref for RoadSamples {
 /// from which every sample is +0.0): every other sample is +0.0,
 /// as [`bump`] gives it, and a long run's flat stretches are never written (a fresh page that is
 /// only read costs far less than one written). `None` where the window around the bump is not
-/// found safely: a start or period not finite, or times beyond 2^50 samples, where rounding could
-/// move a sample across the window's ends.
+/// found safely: a start before 0 (which validation rejects) or not finite, a period not finite, or
+/// times beyond 2^50 samples, where rounding could move a sample across the window's ends.
 #[cfg(not(target_arch = "wasm32"))]
 fn bump_samples(s: &Scenario) -> Option<(Vec<f64>, usize)> {
     let n = s.steps() + 1;
@@ -294,7 +301,8 @@ fn bump_samples(s: &Scenario) -> Option<(Vec<f64>, usize)> {
     let first = s.road.start / s.dt - 2.0;
     let end = (s.road.start + period) / s.dt + 2.0;
     let limit = (1u64 << 50) as f64;
-    if !(first.is_finite() && end.is_finite() && period >= 0.0 && end < limit) {
+    let start_ok = s.road.start >= 0.0;
+    if !(start_ok && first.is_finite() && end.is_finite() && period >= 0.0 && end < limit) {
         return None;
     }
     let window = (first.max(0.0) as usize).min(n)..(end.ceil() as usize).min(n);
@@ -355,7 +363,13 @@ mod tests {
                 1e12,
                 -1e12,
             ] {
-                for (length, speed) in [(5.0, 54.0), (1e-300, 54.0), (0.0, 54.0), (80.0, 10.0)] {
+                for (length, speed, height) in [
+                    (5.0, 54.0, 0.1),
+                    (5.0, 54.0, -0.1),
+                    (1e-300, 54.0, 0.1),
+                    (0.0, 54.0, 0.1),
+                    (80.0, 10.0, -0.1),
+                ] {
                     let mut s = Scenario {
                         dt,
                         ..Scenario::default()
@@ -363,6 +377,7 @@ mod tests {
                     s.road.start = start;
                     s.road.length = length;
                     s.road.speed_kmh = speed;
+                    s.road.height = height;
                     let want: Vec<u64> = samples(&s).iter().map(|z| z.to_bits()).collect();
                     let shared = shared_samples(&s);
                     let got: Vec<u64> = shared.iter().map(|z| z.to_bits()).collect();

@@ -14,7 +14,8 @@ use crate::core::Output;
 const L: usize = 4;
 
 /// A discretised loop of order `N` in `G` lanes of rows: the state rows but the road's
-/// (0 … N−2), then the five outputs; column j holds every row's coefficient of x[j].
+/// (0 … N−2), then the outputs (five, or the first four in a run without traces); column j holds
+/// every row's coefficient of x[j].
 struct SimLanes<const N: usize, const G: usize> {
     cols: [[[f64; L]; G]; N],
     /// Γ in the state rows, 0 in the outputs'.
@@ -31,7 +32,6 @@ const LEAN_OUTPUTS: usize = 4;
 const fn state_groups<const N: usize>() -> usize {
     (N - 2) / L + 1
 }
-const _: () = assert!(state_groups::<9>() == 2, "lean's STATE_GROUPS");
 
 impl<const N: usize, const G: usize> SimLanes<N, G> {
     /// The loop `d` with its first `outputs` outputs (5, or [`LEAN_OUTPUTS`] for a run without
@@ -198,7 +198,7 @@ impl WkState {
 }
 
 /// What the pass does with each step: it is given the state at step k (before the step's rows are
-/// formed) and the rows, the next state's before Γ and the five outputs'.
+/// formed) and the rows, the next state's before Γ and the outputs'.
 trait Sink<const G: usize> {
     /// Safety: the CPU must have AVX2, and k must be below the number of samples the sink was
     /// made for.
@@ -374,9 +374,6 @@ unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
         }
         k = quiet;
     }
-    debug_assert!(zr[flat_from.min(zr.len())..]
-        .iter()
-        .all(|z| z.to_bits() == 0));
     while k < steps.end.min(flat_from) {
         let (_, more) = run.advance::<N, WK, false, S>(sim, wk, zr, from, k, sink);
         if !more {

@@ -7,8 +7,9 @@
 use std::alloc::{alloc, dealloc, handle_alloc_error, Layout};
 use std::ptr::NonNull;
 
-/// Allocations of at least this many bytes are 2 MiB-aligned and advised for huge pages.
-const HUGE_FROM: usize = 1 << 18;
+/// Allocations of at least this many bytes (80 pages of 4 KiB, about the break-even of 80 faults
+/// against zeroing one 2 MiB page here) are 2 MiB-aligned and advised for huge pages.
+const HUGE_FROM: usize = 80 << 12;
 const HUGE_PAGE: usize = 1 << 21;
 
 /// `len` values in room for `cap` (see the module docs).
@@ -33,11 +34,16 @@ impl Buffer {
             .checked_mul(std::mem::size_of::<f64>())
             .expect("a buffer's size");
         let layout = match bytes >= HUGE_FROM {
-            true => Layout::from_size_align(bytes.next_multiple_of(HUGE_PAGE), HUGE_PAGE),
+            true => {
+                let size = bytes
+                    .checked_next_multiple_of(HUGE_PAGE)
+                    .expect("a buffer's size");
+                Layout::from_size_align(size, HUGE_PAGE)
+            }
             false => Layout::array::<f64>(n),
         }
         .expect("a buffer's layout");
-        // SAFETY: the layout's size is not zero (n > cap ≥ 0).
+        // SAFETY: the layout's size is not zero (n > cap ≥ 0, and the rounding is checked).
         let ptr = unsafe { alloc(layout) };
         let Some(ptr) = NonNull::new(ptr.cast::<f64>()) else {
             handle_alloc_error(layout);
@@ -147,9 +153,12 @@ mod tests {
     fn a_buffer_keeps_what_is_written_small_or_huge_and_grows() {
         let mut b = Buffer::default();
         assert!(b.is_empty());
-        for n in [0, 1, 3, 40_000, HUGE_FROM / 8 + 1, 10, 70_001] {
+        for n in [0, 1, 3, 40_000, HUGE_FROM / 8 + 1, 10, 70_001, 300_000, 5] {
             b.clear_with_room(n);
             let p = b.as_mut_ptr();
+            if n * 8 >= HUGE_FROM {
+                assert_eq!(p as usize % HUGE_PAGE, 0, "{n}");
+            }
             for k in 0..n {
                 // SAFETY: room for n values.
                 unsafe { p.add(k).write(k as f64 * 0.5) };

@@ -348,6 +348,7 @@ mod tests {
         let mut cases: Vec<Scenario> = Preset::ALL.iter().map(|p| p.scenario()).collect();
         for (travel_kd, travel_ki, dt, kind) in [
             (1e3, 1.27e4, 2e-3, RoadKind::Step),
+            (1e3, 1.27e4, 1e-3, RoadKind::Bump),
             (0.0, 1.27e4, 1e-2, RoadKind::Bump),
             (1e3, 0.0, 1e-4, RoadKind::Iso8608),
         ] {
@@ -364,15 +365,18 @@ mod tests {
         let mut seen = 0;
         // One set of buffers for every run, as in a job.
         let mut scratch = avx::Scratch::default();
-        let mut flat = 0;
+        // The orders run on a road that ends flat.
+        let mut flat = std::collections::BTreeSet::new();
         for s in &cases {
             // Natively, a bump's samples are +0.0 from `flat_from` on, which the pass does not read.
             let zr = road::shared_samples(s);
-            flat += (zr.flat_from() < zr.len()) as usize;
             let wk = WkFilter::new(s.dt).expect("dt");
             let dt = s.dt;
             let t: Vec<f64> = (0..zr.len()).map(|k| road::sample_time(k, dt)).collect();
             for d in discretes(s) {
+                if zr.flat_from() < zr.len() {
+                    flat.insert(d.n);
+                }
                 let scalar = d.run_scalar(&zr);
                 for from in [0, 1, zr.len() / 3, zr.len() - 64, zr.len() - 1] {
                     for band in [0.02, 0.0] {
@@ -424,10 +428,8 @@ mod tests {
             }
         }
         assert!(seen > 0 || !avx2());
-        assert!(
-            flat > 0 || cfg!(target_arch = "wasm32"),
-            "no road with a flat end"
-        );
+        // Orders 5 and 9: one and two lane groups of state rows.
+        assert!(flat.contains(&5) && flat.contains(&9), "{flat:?}");
     }
 
     #[test]

@@ -13,7 +13,7 @@ use crate::core::metrics::StepMetrics;
 use crate::core::simulate::Discrete;
 use crate::core::Output;
 
-/// What a run without traces keeps of one suspension ([`super::JobState::figures`]).
+/// What a run without traces keeps of one suspension ([`super::super::JobState::figures`]).
 #[derive(Debug, Clone)]
 pub(crate) struct Lean {
     /// The step figures of [`Output::PAPER`], in its order.
@@ -126,7 +126,8 @@ impl<const N: usize, const G: usize> Sink<G> for Summaries<'_, N, G> {
         self.travel = _mm256_max_pd(abs(rows[t / L]), self.travel);
         let r = N - 1 + Output::TyreDefl.index();
         let x3 = get(rows[r / L], r % L);
-        // SAFETY: `new` reserved room for every sample, and k is one (the trait's contract).
+        // SAFETY: `new` made room for every sample (`clear_with_room`), and k is one (the trait's
+        // contract).
         unsafe { self.tyre_defl.as_mut_ptr().add(k).write(x3) };
         if k < self.from {
             return;
@@ -201,6 +202,12 @@ unsafe fn lean<const N: usize, const G: usize>(
     w: &Window,
     scratch: &mut Scratch,
 ) -> Option<Lean> {
+    const {
+        assert!(
+            super::state_groups::<N>() <= STATE_GROUPS,
+            "a block's start state"
+        )
+    };
     let Window {
         from,
         flat_from,
@@ -218,6 +225,10 @@ unsafe fn lean<const N: usize, const G: usize>(
     let x = [_mm256_setzero_pd(); G];
     // SAFETY: the caller guarantees AVX2.
     let flat_from = flat_from.min(len);
+    debug_assert!(
+        zr[flat_from..].iter().all(|z| z.to_bits() == 0),
+        "+0.0 from flat_from"
+    );
     let moments = unsafe {
         pass::<N, G, true, _>(
             &sim,
