@@ -315,6 +315,25 @@ impl<const G: usize> Run<G> {
         }
         (acc, true)
     }
+
+    /// Steps `steps` in order (see [`Run::advance`]); false once the last sample's is done.
+    #[inline(always)]
+    unsafe fn steps<const N: usize, const WK: bool, const FLAT: bool, S: Sink<G>>(
+        &mut self,
+        sim: &SimLanes<N, G>,
+        wk: Option<&WkLanes>,
+        zr: &[f64],
+        from: usize,
+        steps: std::ops::Range<usize>,
+        sink: &mut S,
+    ) -> bool {
+        for k in steps {
+            if !self.advance::<N, WK, FLAT, S>(sim, wk, zr, from, k, sink).1 {
+                return false;
+            }
+        }
+        true
+    }
 }
 
 /// The pass itself (see the module docs) over the steps `steps`, from the state `x`; `wk` is `Some`
@@ -374,19 +393,10 @@ unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
         }
         k = quiet;
     }
-    while k < steps.end.min(flat_from) {
-        let (_, more) = run.advance::<N, WK, false, S>(sim, wk, zr, from, k, sink);
-        if !more {
-            return WK.then_some(run.moments);
-        }
-        k += 1;
-    }
-    while k < steps.end {
-        let (_, more) = run.advance::<N, WK, true, S>(sim, wk, zr, from, k, sink);
-        if !more {
-            break;
-        }
-        k += 1;
+    // The road read up to `flat_from`, then taken as +0.0.
+    let split = steps.end.min(flat_from).max(k);
+    if run.steps::<N, WK, false, S>(sim, wk, zr, from, k..split, sink) {
+        run.steps::<N, WK, true, S>(sim, wk, zr, from, split..steps.end, sink);
     }
     WK.then_some(run.moments)
 }
@@ -422,37 +432,28 @@ unsafe fn go<const N: usize, const G: usize>(
 }
 
 /// Runs `f` with the pass's order and lane groups for `d`, when the CPU has AVX2 and the pass
-/// specialises that order.
+/// specialises that order; `lean:` for a run without traces, whose rows (N − 1 state rows and
+/// [`LEAN_OUTPUTS`] outputs) fit in fewer groups.
 macro_rules! by_order {
-    (lean: $d:expr, $f:ident ( $($arg:expr),* )) => {{
-        // The lane groups of N − 1 state rows and LEAN_OUTPUTS outputs.
+    (lean: $d:expr, $f:ident ( $($arg:expr),* )) => {
+        by_order!(@groups [2, 3, 3, 3, 3] $d, $f($($arg),*))
+    };
+    ($d:expr, $f:ident ( $($arg:expr),* )) => {
+        by_order!(@groups [3, 3, 3, 3, 4] $d, $f($($arg),*))
+    };
+    (@groups [$g5:literal, $g6:literal, $g7:literal, $g8:literal, $g9:literal]
+        $d:expr, $f:ident ( $($arg:expr),* )) => {{
         if !std::arch::is_x86_feature_detected!("avx2") {
             return None;
         }
         // SAFETY: AVX2 was detected above.
         unsafe {
             match $d.n {
-                5 => $f::<5, 2>($($arg),*),
-                6 => $f::<6, 3>($($arg),*),
-                7 => $f::<7, 3>($($arg),*),
-                8 => $f::<8, 3>($($arg),*),
-                9 => $f::<9, 3>($($arg),*),
-                _ => None,
-            }
-        }
-    }};
-    ($d:expr, $f:ident ( $($arg:expr),* )) => {{
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            return None;
-        }
-        // SAFETY: AVX2 was detected above.
-        unsafe {
-            match $d.n {
-                5 => $f::<5, 3>($($arg),*),
-                6 => $f::<6, 3>($($arg),*),
-                7 => $f::<7, 3>($($arg),*),
-                8 => $f::<8, 3>($($arg),*),
-                9 => $f::<9, 4>($($arg),*),
+                5 => $f::<5, $g5>($($arg),*),
+                6 => $f::<6, $g6>($($arg),*),
+                7 => $f::<7, $g7>($($arg),*),
+                8 => $f::<8, $g8>($($arg),*),
+                9 => $f::<9, $g9>($($arg),*),
                 _ => None,
             }
         }
