@@ -244,7 +244,8 @@ impl Engine {
     }
 
     /// [`Engine::begin`]; `lean` for a run of [`Analysis::figures`], which leaves out the sample
-    /// times, the random-road figures and the bound (placeholders, which the engine never keeps).
+    /// times, the zeros, the random-road figures and the bound (placeholders, which the engine never
+    /// keeps).
     fn begin_with(&mut self, s: &Scenario, lean: bool) -> Result<Job> {
         // Only the native pass runs without traces; the wasm build (whose size is budgeted) leaves
         // nothing out, and has none of this code.
@@ -369,8 +370,10 @@ impl Engine {
                         },
                         None => Discrete::new(&cl, s.dt)?,
                     };
+                    // A run without traces prints no zeros: it takes the poles alone.
                     let pole_zero = match &sampled {
                         Some(sm) => hardware::sampled_pole_zero(&cl, sm)?,
+                        None if lean => poles::poles_only(&cl)?,
                         None => poles::analyse(&cl)?,
                     };
                     rec.discretised[which.index()] = true;

@@ -88,26 +88,17 @@ impl PoleZero {
     }
 }
 
+/// The poles of a closed loop, its stability and least damped pole, without the zeros (`zeros` is
+/// empty): what a run of [`crate::core::analysis::Analysis::figures`] needs, which prints no zeros.
+pub fn poles_only(cl: &ClosedLoop) -> Result<PoleZero> {
+    let ev = eigenvalues(&cl.a)?;
+    Ok(with_poles(&ev, Vec::new()))
+}
+
 /// The pole/zero data of a closed loop.
 pub fn analyse(cl: &ClosedLoop) -> Result<PoleZero> {
     let ev = eigenvalues(&cl.a)?;
-    let scale = ev.iter().map(|p| p.norm()).fold(1.0, f64::max);
-    let poles: Vec<Pole> = ev.iter().map(|p| Pole::at(*p)).collect();
-    // A pole within rounding of the axis counts as on it.
-    let axis_tol = 1e-9 * scale;
-    let stability = if poles.iter().any(|p| p.re > axis_tol) {
-        Stability::Unstable
-    } else if poles.iter().any(|p| p.re >= -axis_tol) {
-        Stability::Marginal
-    } else {
-        Stability::Stable
-    };
-    let least_damped = poles
-        .iter()
-        .filter(|p| p.natural_frequency > axis_tol)
-        .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
-        .copied();
-
+    let scale = scale_of(&ev);
     // zr → y with x~ = z − b_rate·zr:  x~' = A x~ + (A b_rate + b_disp) zr,  y = C x~ + (C b_rate + d) zr.
     let b = &cl.a * &cl.b_rate + &cl.b_disp;
     let mut zeros = Vec::new();
@@ -131,10 +122,80 @@ pub fn analyse(cl: &ClosedLoop) -> Result<PoleZero> {
         });
         zeros.push((o, z));
     }
-    Ok(PoleZero {
+    Ok(with_poles(&ev, zeros))
+}
+
+/// The size of a loop's poles, at least 1: what rounding is relative to.
+fn scale_of(ev: &[Complex<f64>]) -> f64 {
+    ev.iter().map(|p| p.norm()).fold(1.0, f64::max)
+}
+
+/// The poles `ev` with their stability and least damped pole, and `zeros`.
+fn with_poles(ev: &[Complex<f64>], zeros: Vec<(Output, Option<Vec<Zero>>)>) -> PoleZero {
+    let poles: Vec<Pole> = ev.iter().map(|p| Pole::at(*p)).collect();
+    // A pole within rounding of the axis counts as on it.
+    let axis_tol = 1e-9 * scale_of(ev);
+    let stability = if poles.iter().any(|p| p.re > axis_tol) {
+        Stability::Unstable
+    } else if poles.iter().any(|p| p.re >= -axis_tol) {
+        Stability::Marginal
+    } else {
+        Stability::Stable
+    };
+    let least_damped = poles
+        .iter()
+        .filter(|p| p.natural_frequency > axis_tol)
+        .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
+        .copied();
+    PoleZero {
         poles,
         zeros,
         stability,
         least_damped,
-    })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::closed_loop;
+    use crate::core::lqr;
+    use crate::core::scenario::Preset;
+    use crate::core::Suspension;
+
+    /// `poles_only` is `analyse` without the zeros: the same poles, stability and least damped
+    /// pole, bit for bit, on every preset's loops and on gains that put poles far out.
+    #[test]
+    fn the_poles_alone_are_those_of_the_whole_analysis() {
+        let mut scenarios: Vec<_> = Preset::ALL.iter().map(|p| p.scenario()).collect();
+        let mut stiff = crate::core::scenario::Scenario::default();
+        stiff.pid.body.kp = 1e9;
+        stiff.pid.body.kd = 1e6;
+        scenarios.push(stiff);
+        let mut loops = 0;
+        for s in &scenarios {
+            let k = lqr::design(&s.vehicle, &s.lqr).expect("an LQR design").k;
+            for which in Suspension::ALL {
+                let cl = closed_loop::build(s, which, &k);
+                let (Ok(whole), Ok(alone)) = (analyse(&cl), poles_only(&cl)) else {
+                    panic!("{which:?}: the poles of a preset's loop");
+                };
+                assert!(alone.zeros.is_empty());
+                let bits = |p: &PoleZero| -> Vec<[u64; 4]> {
+                    p.poles
+                        .iter()
+                        .chain(&p.least_damped)
+                        .map(|q| {
+                            [q.re, q.im, q.damping_ratio, q.natural_frequency].map(f64::to_bits)
+                        })
+                        .collect()
+                };
+                assert_eq!(bits(&alone), bits(&whole), "{which:?}");
+                assert_eq!(alone.stability, whole.stability);
+                assert_eq!(alone.least_damped.is_some(), whole.least_damped.is_some());
+                loops += 1;
+            }
+        }
+        assert!(loops >= 3 * Preset::ALL.len());
+    }
 }

@@ -125,10 +125,11 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     } else {
         None
     };
-    let a8 = &a4 * &a4;
-    let d8 = d(&a8, 8.0);
-    let eta3 = d6.max(d8);
+    // A⁸ only where the degrees 3 and 5 do not do (as SciPy).
+    let mut d8 = 0.0;
     if choice.is_none() {
+        d8 = d(&(&a4 * &a4), 8.0);
+        let eta3 = d6.max(d8);
         choice = if eta3 <= THETA[2] && ell(a, 7) == 0 {
             Some(7)
         } else if eta3 <= THETA[3] && ell(a, 9) == 0 {
@@ -140,6 +141,7 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let (m, s) = match choice {
         Some(m) => (m, 0),
         None => {
+            let eta3 = d6.max(d8);
             let d10 = d(&(&a4 * &a6), 10.0);
             let eta5 = eta3.min(d8.max(d10));
             let mut s = if eta5 > 0.0 {
