@@ -9,7 +9,7 @@
 
 use serde_json::Value;
 
-use crate::core::scenario::{Noise, Scenario, Weighting};
+use crate::core::scenario::{config_slot, Noise, Scenario, Weighting};
 use crate::error::FieldError;
 use crate::present::format::html_escape;
 
@@ -437,13 +437,12 @@ pub fn get(s: &Scenario, path: &str) -> Option<Raw> {
     if path == "noise" {
         return Some(Raw::Bool(s.noise.is_some()));
     }
-    let v = serde_json::to_value(s).ok()?;
     let v = if let Some(rest) = path.strip_prefix("noise.") {
         // Show the noise settings even while noise is off.
         let n = s.noise.unwrap_or_default();
         serde_json::to_value(n).ok()?.get(rest)?.clone()
     } else {
-        v.pointer(&pointer(path))?.clone()
+        config_slot(&mut serde_json::to_value(s).ok()?, path)?.take()
     };
     match v {
         Value::Null if NULL_AT_ZERO.contains(&path) => Some(Raw::Number(0.0)),
@@ -452,10 +451,6 @@ pub fn get(s: &Scenario, path: &str) -> Option<Raw> {
         Value::String(t) => Some(Raw::Text(t)),
         _ => None,
     }
-}
-
-fn pointer(path: &str) -> String {
-    format!("/{}", path.replace('.', "/"))
 }
 
 /// Applies control values (path, raw) to a copy of `base`. Numbers must be finite; keys and types are
@@ -468,6 +463,11 @@ pub fn apply(base: &Scenario, values: &[(String, Raw)]) -> Result<Scenario, Fiel
     let mut noise_on = base.noise.is_some();
     let mut noise = base.noise.unwrap_or_default();
     let mut noise_fields: Vec<(String, Value)> = Vec::new();
+    // The integer keys, found in one pass over the table (a search per value would be one pass each).
+    let integers: Vec<&str> = all_specs()
+        .filter(|s| s.kind == Kind::Integer)
+        .map(|s| s.path)
+        .collect();
     for (path, raw) in values {
         let json = match raw {
             Raw::Number(x) => {
@@ -477,7 +477,7 @@ pub fn apply(base: &Scenario, values: &[(String, Raw)]) -> Result<Scenario, Fiel
                         message: format!("{path} must be a finite number"),
                     });
                 }
-                let integer = matches!(spec(path).map(|s| s.kind), Some(Kind::Integer));
+                let integer = integers.contains(&path.as_str());
                 if *x == 0.0 && NULL_AT_ZERO.contains(&path.as_str()) {
                     Value::Null
                 } else if integer {
@@ -502,7 +502,7 @@ pub fn apply(base: &Scenario, values: &[(String, Raw)]) -> Result<Scenario, Fiel
         } else if let Some(rest) = path.strip_prefix("noise.") {
             noise_fields.push((rest.to_string(), json));
         } else {
-            match v.pointer_mut(&pointer(path)) {
+            match config_slot(&mut v, path) {
                 Some(slot) => *slot = json,
                 None => {
                     return Err(FieldError {
@@ -583,6 +583,59 @@ mod tests {
             .map(|spec| (spec.path.to_string(), get(&s, spec.path).unwrap()))
             .collect();
         assert_eq!(apply(&s, &values).unwrap(), s);
+    }
+
+    /// Each control moved alone, to every preset's value, sets that control and no other; a key that
+    /// is not a config key's dotted path is refused by name.
+    #[test]
+    fn apply_moves_each_control_alone_and_refuses_malformed_keys() {
+        use crate::core::scenario::Preset;
+        let base = Scenario::default();
+        let mut moved = 0;
+        for preset in Preset::ALL {
+            let other = preset.scenario();
+            for spec in all_specs().filter(|s| !s.path.starts_with("noise")) {
+                let value = get(&other, spec.path).unwrap();
+                let out = apply(&base, &[(spec.path.to_string(), value.clone())]).unwrap();
+                assert_eq!(
+                    get(&out, spec.path),
+                    Some(value),
+                    "{preset:?} {}",
+                    spec.path
+                );
+                for q in all_specs().filter(|q| q.path != spec.path) {
+                    assert_eq!(
+                        get(&out, q.path),
+                        get(&base, q.path),
+                        "{} moved {}",
+                        spec.path,
+                        q.path
+                    );
+                }
+                moved += usize::from(get(&base, spec.path) != get(&other, spec.path));
+            }
+        }
+        assert!(
+            moved > 10,
+            "{moved} controls differ from the default in the presets"
+        );
+        for key in [
+            "lqr.q.+1",
+            "lqr.q.01",
+            "lqr.q.9",
+            "vehicle/sprung_mass",
+            "vehicle..sprung_mass",
+            "",
+            "nope",
+        ] {
+            let err = apply(&base, &[(key.into(), Raw::Number(1.0))]).unwrap_err();
+            assert_eq!(err.field, key);
+            assert!(
+                err.message.contains("not a config key"),
+                "{key:?}: {}",
+                err.message
+            );
+        }
     }
 
     #[test]

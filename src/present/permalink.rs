@@ -212,7 +212,7 @@ fn raw_value(path: &str, text: &str) -> Raw {
 /// `None` if `key` is not an unsigned-integer key of `s`.
 fn set_integer(s: &Scenario, key: &str, n: u64) -> Option<Scenario> {
     let mut v = serde_json::to_value(s).ok()?;
-    let slot = v.pointer_mut(&format!("/{}", key.replace('.', "/")))?;
+    let slot = crate::core::scenario::config_slot(&mut v, key)?;
     if !slot.is_u64() {
         return None;
     }

@@ -394,6 +394,7 @@ pub use hardware::{
     Actuator, Controller, Design, Measurement, Sensors, ACCEL_DENSITY, TRAVEL_DENSITY,
 };
 pub use preset::Preset;
+pub use validate::config_slot;
 
 #[cfg(test)]
 mod tests;

@@ -120,3 +120,69 @@ fn with_number_sets_a_weight_as_its_json_round_trip_does() {
     assert!(s.with_number("lqr.q.4", 1.0).is_err());
     assert!(s.with_number("lqr.q.00", 1.0).is_err());
 }
+
+/// Every dotted path of a JSON value, inner ones included.
+fn dotted_paths(v: &serde_json::Value, prefix: &str, out: &mut Vec<String>) {
+    let mut visit = |key: String, child: &serde_json::Value| {
+        let path = match prefix {
+            "" => key,
+            _ => format!("{prefix}.{key}"),
+        };
+        out.push(path.clone());
+        dotted_paths(child, &path, out);
+    };
+    match v {
+        serde_json::Value::Object(m) => m.iter().for_each(|(k, c)| visit(k.clone(), c)),
+        serde_json::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .for_each(|(i, c)| visit(i.to_string(), c)),
+        _ => {}
+    }
+}
+
+/// `config_slot` finds what the JSON pointer of a dotted path finds, for every key of a config (and
+/// the sections holding them), and nothing for malformed paths: an index with a sign, a leading 0, or
+/// beyond the array or `usize`; empty keys; a key past a leaf; and the pointer's own separators and
+/// escapes, which are no part of a dotted path.
+#[test]
+fn a_config_slot_is_what_the_json_pointer_of_its_path_finds() {
+    let s = Scenario {
+        noise: Some(Noise::default()),
+        ..Scenario::default()
+    };
+    let config = serde_json::to_value(&s).expect("a config's JSON");
+    let mut paths = Vec::new();
+    dotted_paths(&config, "", &mut paths);
+    assert!(paths.len() > 60, "{} paths", paths.len());
+    assert!(paths.iter().any(|p| p == "lqr.q.0"));
+    let hostile = [
+        "",
+        ".",
+        "vehicle.",
+        ".vehicle",
+        "vehicle..sprung_mass",
+        "lqr.q.+1",
+        "lqr.q.01",
+        "lqr.q.-1",
+        "lqr.q. 1",
+        "lqr.q.1 ",
+        "lqr.q.99",
+        "lqr.q.18446744073709551616",
+        "vehicle.sprung_mass.x",
+        "nope",
+        "VEHICLE.sprung_mass",
+        "lqr.q.0.0",
+    ];
+    for path in paths.iter().map(String::as_str).chain(hostile) {
+        let mut a = config.clone();
+        let mut b = config.clone();
+        let pointer = format!("/{}", path.replace('.', "/"));
+        let (got, want) = (config_slot(&mut a, path), b.pointer_mut(&pointer));
+        assert_eq!(got.as_deref(), want.as_deref(), "{path:?}");
+        assert_eq!(got.is_some(), !hostile.contains(&path), "{path:?}");
+    }
+    for path in ["vehicle/sprung_mass", "lqr/q/0", "~1vehicle", "lqr.q~0"] {
+        assert_eq!(config_slot(&mut config.clone(), path), None, "{path:?}");
+    }
+}

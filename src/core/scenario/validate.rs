@@ -40,6 +40,24 @@ pub(super) fn non_negative(field: &str, value: f64) -> Result<f64> {
     }
 }
 
+/// The value at a config key path (`vehicle.sprung_mass`, `lqr.q.0`) in a config's JSON, as the JSON
+/// pointer `/vehicle/sprung_mass` finds it, without a pointer's per-key unescaping (which allocates:
+/// most of the time a page update spent reading its controls). An array index is a JSON pointer's:
+/// digits without a leading 0 or sign.
+pub fn config_slot<'v>(
+    v: &'v mut serde_json::Value,
+    path: &str,
+) -> Option<&'v mut serde_json::Value> {
+    use serde_json::Value;
+    path.split('.').try_fold(v, |v, key| match v {
+        Value::Object(m) => m.get_mut(key),
+        Value::Array(a) if !key.starts_with('+') && (key.len() == 1 || !key.starts_with('0')) => {
+            a.get_mut(key.parse::<usize>().ok()?)
+        }
+        _ => None,
+    })
+}
+
 impl Scenario {
     /// Reads a config from JSON, fills missing keys with the paper's defaults and validates it.
     pub fn from_json(text: &str) -> Result<Scenario> {
@@ -122,8 +140,7 @@ impl Scenario {
             field: path.into(),
             message: e.to_string(),
         })?;
-        let pointer = format!("/{}", path.replace('.', "/"));
-        match v.pointer_mut(&pointer) {
+        match config_slot(&mut v, path) {
             Some(slot)
                 if slot.is_u64() && value >= 0.0 && value.fract() == 0.0 && value < 9.0e15 =>
             {
