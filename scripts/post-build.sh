@@ -11,6 +11,10 @@ if [ ! -x "$opt" ]; then
   echo "post-build: $opt is missing (run scripts/ensure-tools.sh); refusing to ship an unoptimised wasm" >&2
   exit 1
 fi
+# SPRUNG_WASM_NAMES=1 keeps the functions' names, for a profile (tests/page/profile.mjs); -g changes
+# no code, only adds the names section.
+names=()
+[ "${SPRUNG_WASM_NAMES:-0}" = 1 ] && names=(-g)
 for f in "$TRUNK_STAGING_DIR"/*.wasm; do
   [ -e "$f" ] || continue
   before=$(stat -c %s "$f")
@@ -19,7 +23,7 @@ for f in "$TRUNK_STAGING_DIR"/*.wasm; do
   # and 2.7 KB smaller gzipped (BENCHMARKS.md, "Sixth pass"). --converge repeats it until the size
   # stops falling.
   "$opt" -Os --converge --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
-    --enable-reference-types --enable-multivalue "$f" -o "$f.opt"
+    --enable-reference-types --enable-multivalue "${names[@]}" "$f" -o "$f.opt"
   mv "$f.opt" "$f"
   echo "post-build: $("$opt" --version) -Os $(basename "$f"): $before -> $(stat -c %s "$f") bytes" >&2
 done

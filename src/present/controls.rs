@@ -1,5 +1,5 @@
 //! The page's control panel (pure, tested natively): one table of control specs, the markup built from it, and the mapping between
-//! the controls' values and the [`Scenario`] (by config key path, through serde, so the names on the
+//! the controls' values and the [`Scenario`](crate::core::scenario::Scenario) (by config key path, through serde, so the names on the
 //! page are exactly the keys of `sprung --config`).
 //!
 //! Every control is an `<input>` or `<select>` whose `name` is its config key path. A slider and its
@@ -7,10 +7,7 @@
 //! `data-scale="log"` (its value is log₁₀ of the config value; its lowest position means 0 where 0 is
 //! allowed). The number box (`data-role="number"`) always holds the config value itself.
 
-use serde_json::Value;
-
-use crate::core::scenario::{config_slot, Noise, Scenario, Weighting};
-use crate::error::FieldError;
+use crate::core::scenario::Weighting;
 use crate::present::format::html_escape;
 
 /// How a control maps to its config value.
@@ -271,6 +268,9 @@ pub static GROUPS: &[(&str, &[Spec])] = &[
 /// `actuator.max_force` (null: unlimited; 0 itself is no valid limit).
 pub const NULL_AT_ZERO: &[&str] = &["actuator.max_force"];
 
+mod values;
+pub use values::{apply, get};
+
 /// All specs, flattened.
 pub fn all_specs() -> impl Iterator<Item = &'static Spec> {
     // `black_box`: without it the compiler unrolls every search of the table into one comparison per
@@ -432,116 +432,6 @@ pub fn slider_value(kind: &Kind, position: f64) -> f64 {
     }
 }
 
-/// The value of `path` in `s`, as the page shows it.
-pub fn get(s: &Scenario, path: &str) -> Option<Raw> {
-    if path == "noise" {
-        return Some(Raw::Bool(s.noise.is_some()));
-    }
-    let v = if let Some(rest) = path.strip_prefix("noise.") {
-        // Show the noise settings even while noise is off.
-        let n = s.noise.unwrap_or_default();
-        serde_json::to_value(n).ok()?.get(rest)?.clone()
-    } else {
-        config_slot(&mut serde_json::to_value(s).ok()?, path)?.take()
-    };
-    match v {
-        Value::Null if NULL_AT_ZERO.contains(&path) => Some(Raw::Number(0.0)),
-        Value::Number(n) => n.as_f64().map(Raw::Number),
-        Value::Bool(b) => Some(Raw::Bool(b)),
-        Value::String(t) => Some(Raw::Text(t)),
-        _ => None,
-    }
-}
-
-/// Applies control values (path, raw) to a copy of `base`. Numbers must be finite; keys and types are
-/// checked by serde exactly as for a config file. Range checks are left to [`Scenario::validate`].
-pub fn apply(base: &Scenario, values: &[(String, Raw)]) -> Result<Scenario, FieldError> {
-    let mut v = serde_json::to_value(base).map_err(|e| FieldError {
-        field: "config".into(),
-        message: e.to_string(),
-    })?;
-    let mut noise_on = base.noise.is_some();
-    let mut noise = base.noise.unwrap_or_default();
-    let mut noise_fields: Vec<(String, Value)> = Vec::new();
-    // The integer keys, found in one pass over the table (a search per value would be one pass each).
-    let integers: Vec<&str> = all_specs()
-        .filter(|s| s.kind == Kind::Integer)
-        .map(|s| s.path)
-        .collect();
-    for (path, raw) in values {
-        let json = match raw {
-            Raw::Number(x) => {
-                if !x.is_finite() {
-                    return Err(FieldError {
-                        field: path.clone(),
-                        message: format!("{path} must be a finite number"),
-                    });
-                }
-                let integer = integers.contains(&path.as_str());
-                if *x == 0.0 && NULL_AT_ZERO.contains(&path.as_str()) {
-                    Value::Null
-                } else if integer {
-                    if *x < 0.0 || x.fract() != 0.0 || *x > 9.0e15 {
-                        return Err(FieldError {
-                            field: path.clone(),
-                            message: format!("{path} must be a whole number 0 or more, got {x}"),
-                        });
-                    }
-                    Value::from(*x as u64)
-                } else {
-                    serde_json::Number::from_f64(*x)
-                        .map(Value::Number)
-                        .unwrap_or(Value::Null)
-                }
-            }
-            Raw::Bool(b) => Value::Bool(*b),
-            Raw::Text(t) => Value::String(t.clone()),
-        };
-        if path == "noise" {
-            noise_on = matches!(raw, Raw::Bool(true));
-        } else if let Some(rest) = path.strip_prefix("noise.") {
-            noise_fields.push((rest.to_string(), json));
-        } else {
-            match config_slot(&mut v, path) {
-                Some(slot) => *slot = json,
-                None => {
-                    return Err(FieldError {
-                        field: path.clone(),
-                        message: format!("{path} is not a config key"),
-                    })
-                }
-            }
-        }
-    }
-    if !noise_fields.is_empty() {
-        let mut nv = serde_json::to_value(noise).map_err(|e| FieldError {
-            field: "noise".into(),
-            message: e.to_string(),
-        })?;
-        for (k, val) in noise_fields {
-            if let Some(slot) = nv.get_mut(&k) {
-                *slot = val;
-            }
-        }
-        noise = serde_json::from_value::<Noise>(nv).map_err(|e| FieldError {
-            field: "noise".into(),
-            message: e.to_string(),
-        })?;
-    }
-    if let Some(obj) = v.as_object_mut() {
-        obj.insert(
-            "noise".into(),
-            if noise_on {
-                serde_json::to_value(noise).unwrap_or(Value::Null)
-            } else {
-                Value::Null
-            },
-        );
-    }
-    let text = v.to_string();
-    Scenario::from_json_unchecked(&text).map_err(FieldError::from)
-}
-
 /// One Shift+arrow step of a slider: a twentieth of its range in whole steps (at least one), clamped
 /// to the range; `sign` is +1 or −1.
 pub fn coarse_step(value: f64, min: f64, max: f64, step: f64, sign: f64) -> f64 {
@@ -563,100 +453,7 @@ mod tests {
     }
 
     use super::*;
-
-    #[test]
-    fn every_control_reads_a_config_key() {
-        let s = Scenario::default();
-        for spec in all_specs() {
-            assert!(
-                get(&s, spec.path).is_some(),
-                "{} is not a config key",
-                spec.path
-            );
-        }
-    }
-
-    #[test]
-    fn applying_the_shown_values_changes_nothing() {
-        let s = Scenario::default();
-        let values: Vec<(String, Raw)> = all_specs()
-            .map(|spec| (spec.path.to_string(), get(&s, spec.path).unwrap()))
-            .collect();
-        assert_eq!(apply(&s, &values).unwrap(), s);
-    }
-
-    /// Each control moved alone, to every preset's value, sets that control and no other; a key that
-    /// is not a config key's dotted path is refused by name.
-    #[test]
-    fn apply_moves_each_control_alone_and_refuses_malformed_keys() {
-        use crate::core::scenario::Preset;
-        let base = Scenario::default();
-        let mut moved = 0;
-        for preset in Preset::ALL {
-            let other = preset.scenario();
-            for spec in all_specs().filter(|s| !s.path.starts_with("noise")) {
-                let value = get(&other, spec.path).unwrap();
-                let out = apply(&base, &[(spec.path.to_string(), value.clone())]).unwrap();
-                assert_eq!(
-                    get(&out, spec.path),
-                    Some(value),
-                    "{preset:?} {}",
-                    spec.path
-                );
-                for q in all_specs().filter(|q| q.path != spec.path) {
-                    assert_eq!(
-                        get(&out, q.path),
-                        get(&base, q.path),
-                        "{} moved {}",
-                        spec.path,
-                        q.path
-                    );
-                }
-                moved += usize::from(get(&base, spec.path) != get(&other, spec.path));
-            }
-        }
-        assert!(
-            moved > 10,
-            "{moved} controls differ from the default in the presets"
-        );
-        for key in [
-            "lqr.q.+1",
-            "lqr.q.01",
-            "lqr.q.9",
-            "vehicle/sprung_mass",
-            "vehicle..sprung_mass",
-            "",
-            "nope",
-        ] {
-            let err = apply(&base, &[(key.into(), Raw::Number(1.0))]).unwrap_err();
-            assert_eq!(err.field, key);
-            assert!(
-                err.message.contains("not a config key"),
-                "{key:?}: {}",
-                err.message
-            );
-        }
-    }
-
-    #[test]
-    fn apply_sets_one_field_and_keeps_the_others() {
-        let s = Scenario::default();
-        let out = apply(&s, &[("lqr.q.2".into(), Raw::Number(42.0))]).unwrap();
-        assert_eq!(out.lqr.q, vec![1e10, 1e8, 42.0, 1.0]);
-        assert_eq!(out.vehicle, s.vehicle);
-        let err = apply(&s, &[("lqr.r".into(), Raw::Number(f64::NAN))]).unwrap_err();
-        assert_eq!(err.field, "lqr.r");
-        let on = apply(
-            &s,
-            &[
-                ("noise".into(), Raw::Bool(true)),
-                ("noise.seed".into(), Raw::Number(7.0)),
-            ],
-        )
-        .unwrap();
-        assert_eq!(on.noise.unwrap().seed, 7);
-        assert_eq!(on.noise.unwrap().power, Noise::default().power);
-    }
+    use crate::core::scenario::Scenario;
 
     #[test]
     fn the_iso_8608_road_is_offered_with_its_class_and_seed() {

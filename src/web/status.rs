@@ -79,7 +79,8 @@ pub(super) fn mark_warm(root: &Element) {
 /// Shows `errors` (replacing the ones shown): each next to its control, which is marked invalid, and
 /// all of them in `#error`. No errors clear the messages.
 pub(super) fn show_errors(root: &Element, errors: &[FieldError]) {
-    for el in query_all(root, ".field-error") {
+    // Only the messages shown (clearing every control's, most of them empty, was a call each).
+    for el in query_all(root, ".field-error:not(:empty)") {
         el.set_text_content(None);
     }
     for el in query_all(root, "[aria-invalid=true]") {

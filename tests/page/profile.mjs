@@ -4,7 +4,7 @@
 //   node tests/page/profile.mjs [DIST] [SLIDER] [MOVES]   (default target/dist-release, lqr.q.0, 100)
 //
 // Build DIST with the wasm's names kept to see the crate's functions, e.g.
-//   CARGO_PROFILE_WASM_RELEASE_STRIP=none CARGO_TARGET_DIR=target/prof-target \
+//   SPRUNG_WASM_NAMES=1 CARGO_PROFILE_WASM_RELEASE_STRIP=none CARGO_TARGET_DIR=target/prof-target \
 //     trunk build --release --dist target/dist-prof
 import path from 'node:path';
 import { openPage, scriptedMoves, serve } from './serve.mjs';

@@ -145,6 +145,19 @@ impl Default for VehicleRepr {
 }
 
 impl VehicleRepr {
+    /// The vehicle and the stroke.
+    pub(super) fn split(self) -> (Vehicle, f64) {
+        let vehicle = Vehicle {
+            sprung_mass: self.sprung_mass,
+            unsprung_mass: self.unsprung_mass,
+            suspension_stiffness: self.suspension_stiffness,
+            suspension_damping: self.suspension_damping,
+            tyre_stiffness: self.tyre_stiffness,
+            tyre_damping: self.tyre_damping,
+        };
+        (vehicle, self.max_travel)
+    }
+
     fn of(v: &Vehicle, max_travel: f64) -> VehicleRepr {
         VehicleRepr {
             sprung_mass: v.sprung_mass,
@@ -206,17 +219,10 @@ impl From<Scenario> for ScenarioRepr {
 
 impl From<ScenarioRepr> for Scenario {
     fn from(r: ScenarioRepr) -> Scenario {
-        let v = r.vehicle;
+        let (vehicle, max_travel) = r.vehicle.split();
         Scenario {
             version: r.version,
-            vehicle: Vehicle {
-                sprung_mass: v.sprung_mass,
-                unsprung_mass: v.unsprung_mass,
-                suspension_stiffness: v.suspension_stiffness,
-                suspension_damping: v.suspension_damping,
-                tyre_stiffness: v.tyre_stiffness,
-                tyre_damping: v.tyre_damping,
-            },
+            vehicle,
             sprung_mass_error: r.sprung_mass_error,
             lqr: r.lqr,
             pid: r.pid,
@@ -228,7 +234,7 @@ impl From<ScenarioRepr> for Scenario {
             controller: r.controller,
             actuator: r.actuator,
             sensors: r.sensors,
-            max_travel: v.max_travel,
+            max_travel,
         }
     }
 }

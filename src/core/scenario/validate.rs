@@ -81,6 +81,38 @@ impl Scenario {
         Ok(scenario)
     }
 
+    /// A copy with the config's top-level keys `keys` (`vehicle`, `lqr`, `dt`, …) read from the
+    /// config JSON `text`, which need hold only those: read by [`Scenario::from_json_unchecked`] (one
+    /// deserializer, the same errors and key paths), the other keys kept.
+    pub fn with_keys_json(&self, text: &str, keys: &[&str]) -> Result<Scenario> {
+        let read = Self::from_json_unchecked(text)?;
+        let mut s = self.clone();
+        for key in keys {
+            match *key {
+                "version" => s.version = read.version,
+                "vehicle" => (s.vehicle, s.max_travel) = (read.vehicle, read.max_travel),
+                "sprung_mass_error" => s.sprung_mass_error = read.sprung_mass_error,
+                "lqr" => s.lqr = read.lqr.clone(),
+                "pid" => s.pid = read.pid,
+                "road" => s.road = read.road,
+                "noise" => s.noise = read.noise,
+                "duration" => s.duration = read.duration,
+                "dt" => s.dt = read.dt,
+                "settling_band" => s.settling_band = read.settling_band,
+                "controller" => s.controller = read.controller,
+                "actuator" => s.actuator = read.actuator,
+                "sensors" => s.sensors = read.sensors,
+                _ => {
+                    return Err(Error::Parse {
+                        field: (*key).into(),
+                        message: "is not a config key".into(),
+                    })
+                }
+            }
+        }
+        Ok(s)
+    }
+
     /// The config as pretty JSON, every key written out (what "Export config" saves).
     pub fn to_json_pretty(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_default()
