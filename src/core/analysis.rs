@@ -74,7 +74,8 @@ impl Analysis {
     }
 
     /// The figures of [`Analysis::run`] that `sprung metrics` prints ([`Figures`]), without the
-    /// traces, the sample times, the random-road figures or the bound. On x86-64 (the build of
+    /// zeros, the traces, the sample times, the random-road figures or the bound. (So it does not
+    /// fail where only the zeros could not be found; the poles are still found, and must be.) On x86-64 (the build of
     /// `core::lanes`) a suspension's pass keeps summaries of blocks of samples and the tyre
     /// deflection only (`lanes::JobState::figures`), since first-touch page faults are a large part
     /// of a one-off run's time; a sampled loop, the hardware figures and moments that overflow take
@@ -243,12 +244,14 @@ impl Engine {
         self.begin_with(s, false)
     }
 
-    /// [`Engine::begin`]; `lean` for a run of [`Analysis::figures`], which leaves out the sample
-    /// times, the zeros, the random-road figures and the bound (placeholders, which the engine never
-    /// keeps).
+    /// [`Engine::begin`]; `lean` for a run of [`Analysis::figures`], which leaves out the zeros
+    /// (natively, on every platform) and, on x86-64, the sample times, the random-road figures and
+    /// the bound (placeholders, which the engine never keeps).
     fn begin_with(&mut self, s: &Scenario, lean: bool) -> Result<Job> {
-        // Only the native pass runs without traces; the wasm build (whose size is budgeted) leaves
-        // nothing out, and has none of this code.
+        // The zeros are left out natively, so that `sprung metrics` fails (or not) alike on every
+        // platform. Only the native x86-64 pass runs without traces; the wasm build (whose size is
+        // budgeted) leaves nothing out, and has none of this code.
+        let figures_only = lean && cfg!(not(target_arch = "wasm32"));
         let lean = lean && cfg!(target_arch = "x86_64");
         s.validate()?;
         let mut rec = Recomputed::default();
@@ -373,7 +376,7 @@ impl Engine {
                     // A run without traces prints no zeros: it takes the poles alone.
                     let pole_zero = match &sampled {
                         Some(sm) => hardware::sampled_pole_zero(&cl, sm)?,
-                        None if lean => poles::poles_only(&cl)?,
+                        None if figures_only => poles::poles_only(&cl)?,
                         None => poles::analyse(&cl)?,
                     };
                     rec.discretised[which.index()] = true;
@@ -424,6 +427,7 @@ impl Engine {
             wk,
             traces: vec![None, None, None],
             pass: lanes::JobState::new(lean),
+            figures_only,
             comforts: vec![None, None, None],
             results: Vec::with_capacity(3),
             stage: 0,
@@ -590,12 +594,13 @@ impl Engine {
             bound,
             hardware,
             pass,
+            figures_only,
             ..
         } = job;
         self.recomputed = rec;
-        // A run without traces has no sample times and placeholders for the random-road figures:
-        // nothing of it may serve a later update.
-        if !pass.lean() {
+        // A run of `Analysis::figures` has no zeros and, without traces, no sample times and
+        // placeholders for the random-road figures: nothing of it may serve a later update.
+        if !(figures_only || pass.lean()) {
             self.lqr = Some((lqr_key, lqr.clone()));
             self.road = Some((road_key, t.clone(), zr.clone()));
             for (i, slot) in slots.into_iter().enumerate() {
@@ -632,6 +637,8 @@ pub struct Job {
     /// The native simulation pass's moments and buffers ([`lanes`]); whether this is a run of
     /// [`Analysis::figures`], whose placeholders the engine never keeps.
     pass: lanes::JobState,
+    /// A run of [`Analysis::figures`] (see [`Engine::begin_with`]).
+    figures_only: bool,
     comforts: Vec<Option<comfort::Comfort>>,
     results: Vec<SuspensionResult>,
     stage: usize,

@@ -70,7 +70,8 @@ pub enum Stability {
 pub struct PoleZero {
     pub poles: Vec<Pole>,
     /// Zeros from zr to each of the paper's three outputs, in [`Output::PAPER`] order; `None` when the
-    /// transfer function is identically zero.
+    /// transfer function is identically zero. Empty where the zeros were not asked for
+    /// ([`poles_only`]).
     pub zeros: Vec<(Output, Option<Vec<Zero>>)>,
     pub stability: Stability,
     /// The pole with the smallest damping ratio.
@@ -92,7 +93,7 @@ impl PoleZero {
 /// empty): what a run of [`crate::core::analysis::Analysis::figures`] needs, which prints no zeros.
 pub fn poles_only(cl: &ClosedLoop) -> Result<PoleZero> {
     let ev = eigenvalues(&cl.a)?;
-    Ok(with_poles(&ev, Vec::new()))
+    Ok(with_poles(&ev, scale_of(&ev), Vec::new()))
 }
 
 /// The pole/zero data of a closed loop.
@@ -122,7 +123,7 @@ pub fn analyse(cl: &ClosedLoop) -> Result<PoleZero> {
         });
         zeros.push((o, z));
     }
-    Ok(with_poles(&ev, zeros))
+    Ok(with_poles(&ev, scale, zeros))
 }
 
 /// The size of a loop's poles, at least 1: what rounding is relative to.
@@ -130,11 +131,16 @@ fn scale_of(ev: &[Complex<f64>]) -> f64 {
     ev.iter().map(|p| p.norm()).fold(1.0, f64::max)
 }
 
-/// The poles `ev` with their stability and least damped pole, and `zeros`.
-fn with_poles(ev: &[Complex<f64>], zeros: Vec<(Output, Option<Vec<Zero>>)>) -> PoleZero {
+/// The poles `ev` (of size `scale`, [`scale_of`]) with their stability and least damped pole, and
+/// `zeros`.
+fn with_poles(
+    ev: &[Complex<f64>],
+    scale: f64,
+    zeros: Vec<(Output, Option<Vec<Zero>>)>,
+) -> PoleZero {
     let poles: Vec<Pole> = ev.iter().map(|p| Pole::at(*p)).collect();
     // A pole within rounding of the axis counts as on it.
-    let axis_tol = 1e-9 * scale_of(ev);
+    let axis_tol = 1e-9 * scale;
     let stability = if poles.iter().any(|p| p.re > axis_tol) {
         Stability::Unstable
     } else if poles.iter().any(|p| p.re >= -axis_tol) {

@@ -143,8 +143,8 @@ fn dotted_paths(v: &serde_json::Value, prefix: &str, out: &mut Vec<String>) {
 
 /// `config_slot` finds what the JSON pointer of a dotted path finds, for every key of a config (and
 /// the sections holding them), and nothing for malformed paths: an index with a sign, a leading 0, or
-/// beyond the array or `usize`; empty keys; a key past a leaf; and the pointer's own separators and
-/// escapes, which are no part of a dotted path.
+/// beyond the array or `usize`; empty keys; a key past a leaf; and the pointer's separator and
+/// escapes.
 #[test]
 fn a_config_slot_is_what_the_json_pointer_of_its_path_finds() {
     let s = Scenario {
@@ -182,7 +182,20 @@ fn a_config_slot_is_what_the_json_pointer_of_its_path_finds() {
         assert_eq!(got.as_deref(), want.as_deref(), "{path:?}");
         assert_eq!(got.is_some(), !hostile.contains(&path), "{path:?}");
     }
-    for path in ["vehicle/sprung_mass", "lqr/q/0", "~1vehicle", "lqr.q~0"] {
-        assert_eq!(config_slot(&mut config.clone(), path), None, "{path:?}");
+    // A `/` separates keys, as in the pointer the path used to be made; escapes match no key.
+    for (path, found) in [
+        ("vehicle/sprung_mass", true),
+        ("lqr/q.0", true),
+        ("/vehicle", false),
+        ("~1vehicle", false),
+        ("lqr.q~0", false),
+        ("vehicle~1sprung_mass", false),
+    ] {
+        let mut a = config.clone();
+        let mut b = config.clone();
+        let pointer = format!("/{}", path.replace('.', "/"));
+        let (got, want) = (config_slot(&mut a, path), b.pointer_mut(&pointer));
+        assert_eq!(got.as_deref(), want.as_deref(), "{path:?}");
+        assert_eq!(got.is_some(), found, "{path:?}");
     }
 }

@@ -41,14 +41,18 @@ pub(super) fn non_negative(field: &str, value: f64) -> Result<f64> {
 }
 
 /// The value at a config key path (`vehicle.sprung_mass`, `lqr.q.0`) in a config's JSON, as the JSON
-/// pointer `/vehicle/sprung_mass` finds it, without a pointer's per-key unescaping (which allocates:
-/// most of the time a page update spent reading its controls). An array index is a JSON pointer's:
-/// digits without a leading 0 or sign.
+/// pointer `/vehicle/sprung_mass` finds it (a `/` separates keys too, as it did when the path was
+/// made that pointer), without a pointer's per-key unescaping (which allocates: most of the time a
+/// page update spent reading its controls; no key holds `~` or `/`). An array index is a JSON
+/// pointer's: digits without a leading 0 or sign.
 pub fn config_slot<'v>(
     v: &'v mut serde_json::Value,
     path: &str,
 ) -> Option<&'v mut serde_json::Value> {
     use serde_json::Value;
+    if path.contains('/') {
+        return config_slot(v, &path.replace('/', "."));
+    }
     path.split('.').try_fold(v, |v, key| match v {
         Value::Object(m) => m.get_mut(key),
         Value::Array(a) if !key.starts_with('+') && (key.len() == 1 || !key.starts_with('0')) => {
@@ -88,6 +92,7 @@ impl Scenario {
         let read = Self::from_json_unchecked(text)?;
         let mut s = self.clone();
         for key in keys {
+            // Every key of the config (a test reads each one; see `ScenarioRepr`).
             match *key {
                 "version" => s.version = read.version,
                 "vehicle" => (s.vehicle, s.max_travel) = (read.vehicle, read.max_travel),

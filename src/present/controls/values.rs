@@ -91,7 +91,9 @@ fn config_of<'p>(
             match config_slot(&mut v, path) {
                 Some(slot) => {
                     if !same_bits(slot, &json) {
-                        changed.push(path.split('.').next().unwrap_or_default());
+                        // The top-level key: up to the first `.` (or `/`, see `config_slot`).
+                        let key = path.split('.').next().unwrap_or_default();
+                        changed.push(key.split('/').next().unwrap_or_default());
                         *slot = json;
                     }
                 }
@@ -103,6 +105,10 @@ fn config_of<'p>(
                 }
             }
         }
+    }
+    // The noise is read back where it is switched or any of its settings is given.
+    if noise_on != base.noise.is_some() || !noise_fields.is_empty() {
+        changed.push("noise");
     }
     if !noise_fields.is_empty() {
         let mut nv = serde_json::to_value(noise).map_err(|e| FieldError {
@@ -119,19 +125,22 @@ fn config_of<'p>(
             message: e.to_string(),
         })?;
     }
-    let noise = match noise_on {
-        true => serde_json::to_value(noise).unwrap_or(Value::Null),
-        false => Value::Null,
-    };
-    if let Some(slot) = v.get_mut("noise").filter(|slot| !same_bits(slot, &noise)) {
-        *slot = noise;
-        changed.push("noise");
+    if let Some(obj) = v.as_object_mut() {
+        obj.insert(
+            "noise".into(),
+            if noise_on {
+                serde_json::to_value(noise).unwrap_or(Value::Null)
+            } else {
+                Value::Null
+            },
+        );
     }
     Ok((v, changed))
 }
 
 /// The scenario of the config `v`, which is `base`'s but in the top-level keys `changed`. A config
-/// reads back from its JSON to the bit, so only those keys are read ([`Scenario::with_keys_json`]):
+/// of finite numbers (every scenario the page holds) reads back from its JSON to the bit, so only
+/// those keys are read ([`Scenario::with_keys_json`]):
 /// reading the whole config was most of the time an update spent reading its controls.
 fn read_back(base: &Scenario, v: &Value, changed: &[&str]) -> Result<Scenario, FieldError> {
     let mut part = serde_json::Map::new();
@@ -141,23 +150,14 @@ fn read_back(base: &Scenario, v: &Value, changed: &[&str]) -> Result<Scenario, F
     Ok(base.with_keys_json(&Value::Object(part).to_string(), changed)?)
 }
 
-/// Whether two JSON values are the same to the bit (a number's sign of zero included, which `==`
-/// ignores).
+/// Whether a control's value (a number, a flag or a word) is its slot's to the bit (a number's sign
+/// of zero included, which `==` ignores).
 fn same_bits(a: &Value, b: &Value) -> bool {
     match (a, b) {
-        (Value::Number(x), Value::Number(y)) => match (x.as_f64(), y.as_f64()) {
-            _ if x.is_f64() != y.is_f64() => false,
-            (Some(p), Some(q)) if x.is_f64() => p.to_bits() == q.to_bits(),
-            _ => x == y,
-        },
-        (Value::Array(x), Value::Array(y)) => {
-            x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same_bits(p, q))
-        }
-        (Value::Object(x), Value::Object(y)) => {
-            x.len() == y.len()
-                && x.iter()
-                    .zip(y)
-                    .all(|((k, p), (l, q))| k == l && same_bits(p, q))
+        // `==` compares the kind (integer or float) and the value; of the floats a JSON number can
+        // hold (never NaN), only ±0 are equal with other bits.
+        (Value::Number(x), Value::Number(y)) => {
+            x == y && x.as_f64().map(f64::is_sign_negative) == y.as_f64().map(f64::is_sign_negative)
         }
         _ => a == b,
     }
@@ -189,7 +189,7 @@ mod tests {
     }
 
     /// Each control moved alone, to every preset's value, sets that control and no other; a key that
-    /// is not a config key's dotted path is refused by name.
+    /// is not a config key's path is refused by name (a `/` separates keys, as it always did).
     #[test]
     fn apply_moves_each_control_alone_and_refuses_malformed_keys() {
         use crate::core::scenario::Preset;
@@ -226,7 +226,6 @@ mod tests {
             "lqr.q.+1",
             "lqr.q.01",
             "lqr.q.9",
-            "vehicle/sprung_mass",
             "vehicle..sprung_mass",
             "",
             "nope",
@@ -239,13 +238,15 @@ mod tests {
                 err.message
             );
         }
+        let slash = apply(&base, &[("vehicle/sprung_mass".into(), Raw::Number(300.0))]).unwrap();
+        assert_eq!(slash.vehicle.sprung_mass, 300.0);
     }
 
     /// Reading back the changed sections alone gives the scenario that reading the whole config
     /// gives, to the bit (its JSON), or the same error, field and message, but for the error's
     /// position in the text: every preset as the base, every control set to each preset's value,
     /// to ±0, a huge, a subnormal, a negative and a whole number, a flag and a word, each with a
-    /// second control moved.
+    /// second control moved. (`config_of` makes the config the whole read took before this one.)
     #[test]
     fn reading_back_the_changed_sections_is_reading_the_whole_config() {
         use crate::core::scenario::Preset;
@@ -288,6 +289,20 @@ mod tests {
             read > 1000 && refused > 100,
             "{read} read, {refused} refused"
         );
+        // Two bad values in two sections: the same one is reported (the keys are read in order).
+        let base = Scenario::default();
+        let bad = [
+            ("road.kind".to_string(), Raw::Text("nope".into())),
+            ("lqr.weighting".to_string(), Raw::Number(1.0)),
+            ("vehicle.sprung_mass".to_string(), Raw::Bool(true)),
+        ];
+        for pair in [[0, 1], [1, 0], [0, 2], [2, 1]] {
+            let values = pair.map(|i| bad[i].clone());
+            let (v, changed) = config_of(&base, &values).unwrap();
+            let a = read_back(&base, &v, &changed).unwrap_err();
+            let b = Scenario::from_json_unchecked(&v.to_string()).unwrap_err();
+            assert_eq!(a.field, FieldError::from(b).field, "{pair:?}");
+        }
     }
 
     #[test]
