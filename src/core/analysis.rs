@@ -75,8 +75,9 @@ impl Analysis {
 
     /// The figures of [`Analysis::run`] that `sprung metrics` prints ([`Figures`]), without the
     /// zeros, the traces, the sample times, the random-road figures or the bound. (So it does not
-    /// fail where only the zeros could not be found; the poles are still found, and must be.) On x86-64 (the build of
-    /// `core::lanes`) a suspension's pass keeps summaries of blocks of samples and the tyre
+    /// fail where only the zeros could not be found; the poles are still found, and must be. A
+    /// sampled loop of the hardware mode still finds its continuous loop's zeros, in
+    /// `hardware::sampled_pole_zero`.) On x86-64 (the build of `core::lanes`) a suspension's pass keeps summaries of blocks of samples and the tyre
     /// deflection only (`lanes::JobState::figures`), since first-touch page faults are a large part
     /// of a one-off run's time; a sampled loop, the hardware figures and moments that overflow take
     /// the trace, each suspension simulated into the buffers of the one before.

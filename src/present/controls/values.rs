@@ -189,7 +189,9 @@ mod tests {
     }
 
     /// Each control moved alone, to every preset's value, sets that control and no other; a key that
-    /// is not a config key's path is refused by name (a `/` separates keys, as it always did).
+    /// is not a config key's path is refused by name. A `/` separates keys in finding a slot, as in
+    /// the JSON pointer of before (the checks on the path itself, for the noise's keys, the integer
+    /// keys and `actuator.max_force`, take dots only, as before).
     #[test]
     fn apply_moves_each_control_alone_and_refuses_malformed_keys() {
         use crate::core::scenario::Preset;
