@@ -77,8 +77,8 @@ impl Analysis {
     /// zeros, the traces, the sample times, the random-road figures or the bound. (So it does not
     /// fail where only the zeros could not be found; the poles are still found, and must be. A
     /// sampled loop of the hardware mode still finds its continuous loop's zeros, in
-    /// `hardware::sampled_pole_zero`.) On x86-64 (the build of `core::lanes`) a suspension's pass keeps summaries of blocks of samples and the tyre
-    /// deflection only (`lanes::JobState::figures`), since first-touch page faults are a large part
+    /// `hardware::sampled_pole_zero`.) On x86-64 (the build of `core::lanes`) a suspension's pass
+    /// keeps summaries of blocks of samples and the tyre deflection only (`lanes::JobState::figures`), since first-touch page faults are a large part
     /// of a one-off run's time; a sampled loop, the hardware figures and moments that overflow take
     /// the trace, each suspension simulated into the buffers of the one before.
     pub fn figures(s: &Scenario) -> Result<Figures> {
@@ -594,14 +594,14 @@ impl Engine {
             rec,
             bound,
             hardware,
-            pass,
             figures_only,
             ..
         } = job;
         self.recomputed = rec;
-        // A run of `Analysis::figures` has no zeros and, without traces, no sample times and
-        // placeholders for the random-road figures: nothing of it may serve a later update.
-        if !(figures_only || pass.lean()) {
+        // A run of `Analysis::figures` has no zeros and, without traces (only ever in such a run),
+        // no sample times and placeholders for the random-road figures: nothing of it may serve a
+        // later update.
+        if !figures_only {
             self.lqr = Some((lqr_key, lqr.clone()));
             self.road = Some((road_key, t.clone(), zr.clone()));
             for (i, slot) in slots.into_iter().enumerate() {
@@ -635,10 +635,11 @@ pub struct Job {
     slots: Vec<LoopSlot>,
     wk: WkFilter,
     traces: Vec<Option<Arc<Trace>>>,
-    /// The native simulation pass's moments and buffers ([`lanes`]); whether this is a run of
-    /// [`Analysis::figures`], whose placeholders the engine never keeps.
+    /// The native simulation pass's moments and buffers ([`lanes`]), and whether it runs without
+    /// traces.
     pass: lanes::JobState,
-    /// A run of [`Analysis::figures`] (see [`Engine::begin_with`]).
+    /// A run of [`Analysis::figures`] (see [`Engine::begin_with`]), whose placeholders the engine
+    /// never keeps.
     figures_only: bool,
     comforts: Vec<Option<comfort::Comfort>>,
     results: Vec<SuspensionResult>,

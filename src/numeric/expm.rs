@@ -118,30 +118,19 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let d = |p: &DMatrix<f64>, k: f64| libm::pow(norm1(p), 1.0 / k);
     let (d4, d6) = (d(&a4, 4.0), d(&a6, 6.0));
     let eta1 = d4.max(d6);
-    let mut choice = if eta1 <= THETA[0] && ell(a, 3) == 0 {
-        Some(3)
+    let (m, s) = if eta1 <= THETA[0] && ell(a, 3) == 0 {
+        (3, 0)
     } else if eta1 <= THETA[1] && ell(a, 5) == 0 {
-        Some(5)
+        (5, 0)
     } else {
-        None
-    };
-    // A⁸ only where the degrees 3 and 5 do not do (as SciPy).
-    let mut d8 = 0.0;
-    if choice.is_none() {
-        d8 = d(&(&a4 * &a4), 8.0);
+        // A⁸ only where the degrees 3 and 5 do not do (as SciPy).
+        let d8 = d(&(&a4 * &a4), 8.0);
         let eta3 = d6.max(d8);
-        choice = if eta3 <= THETA[2] && ell(a, 7) == 0 {
-            Some(7)
+        if eta3 <= THETA[2] && ell(a, 7) == 0 {
+            (7, 0)
         } else if eta3 <= THETA[3] && ell(a, 9) == 0 {
-            Some(9)
+            (9, 0)
         } else {
-            None
-        };
-    }
-    let (m, s) = match choice {
-        Some(m) => (m, 0),
-        None => {
-            let eta3 = d6.max(d8);
             let d10 = d(&(&a4 * &a6), 10.0);
             let eta5 = eta3.min(d8.max(d10));
             let mut s = if eta5 > 0.0 {

@@ -174,23 +174,18 @@ fn a_config_slot_is_what_the_json_pointer_of_its_path_finds() {
         "VEHICLE.sprung_mass",
         "lqr.q.0.0",
     ];
-    for path in paths.iter().map(String::as_str).chain(hostile) {
-        let mut a = config.clone();
-        let mut b = config.clone();
-        let pointer = format!("/{}", path.replace('.', "/"));
-        let (got, want) = (config_slot(&mut a, path), b.pointer_mut(&pointer));
-        assert_eq!(got.as_deref(), want.as_deref(), "{path:?}");
-        assert_eq!(got.is_some(), !hostile.contains(&path), "{path:?}");
-    }
     // A `/` separates keys, as in the pointer the path used to be made; escapes match no key.
-    for (path, found) in [
+    let slashes = [
         ("vehicle/sprung_mass", true),
         ("lqr/q.0", true),
         ("/vehicle", false),
         ("~1vehicle", false),
         ("lqr.q~0", false),
         ("vehicle~1sprung_mass", false),
-    ] {
+    ];
+    let keys = paths.iter().map(|p| (p.as_str(), true));
+    let cases = keys.chain(hostile.map(|p| (p, false))).chain(slashes);
+    for (path, found) in cases {
         let mut a = config.clone();
         let mut b = config.clone();
         let pointer = format!("/{}", path.replace('.', "/"));

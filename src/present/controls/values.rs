@@ -35,7 +35,7 @@ pub fn apply(base: &Scenario, values: &[(String, Raw)]) -> Result<Scenario, Fiel
     read_back(base, &v, &changed)
 }
 
-/// The config of `base` with `values` set, and the sections whose values that changed.
+/// The config of `base` with `values` set, and the top-level keys whose values changed.
 fn config_of<'p>(
     base: &Scenario,
     values: &'p [(String, Raw)],
@@ -140,8 +140,8 @@ fn config_of<'p>(
 
 /// The scenario of the config `v`, which is `base`'s but in the top-level keys `changed`. A config
 /// of finite numbers (every scenario the page holds) reads back from its JSON to the bit, so only
-/// those keys are read ([`Scenario::with_keys_json`]):
-/// reading the whole config was most of the time an update spent reading its controls.
+/// those keys are read ([`Scenario::with_keys_json`]): reading the whole config was most of the time
+/// an update spent reading its controls.
 fn read_back(base: &Scenario, v: &Value, changed: &[&str]) -> Result<Scenario, FieldError> {
     let mut part = serde_json::Map::new();
     for key in changed {
