@@ -45,6 +45,12 @@ print(f"{best * 1e3:.3f}")
 PY
 }
 
+# The code layout of build.rs: how many of scripts/link-order.txt's functions the binary has (all of
+# them unless the list is stale: scripts/link-order.sh rewrites it).
+listed=$(wc -l <scripts/link-order.txt)
+found=$(nm --defined-only "$cli" | awk '$2 ~ /^[tTwW]$/ { print $3 }' | LC_ALL=C sort -u |
+  LC_ALL=C comm -12 - scripts/link-order.txt | wc -l)
+echo "link order: $found of the $listed functions of scripts/link-order.txt are in $cli"
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; load $(cut -d' ' -f1-3 /proc/loadavg); $(date -u +%FT%TZ)"
 echo "python-control $("$venv/bin/python" -c 'import control; print(control.__version__)'), $(rustc --version)"
 printf '| size | python-control | sprung | ratio |\n|---|---|---|---|\n'

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Writes scripts/link-order.txt: the functions of the release `sprung` binary that `sprung help` and
+# `sprung metrics` (the paper's case at 5 s and at 60 s) run, one symbol a line, sorted. build.rs
+# has the linker place them first in .text, together, where rustc links with its own LLD
+# (BENCHMARKS.md, "Tenth pass"): scattered over the binary, they cost a page fault per 64 KB of
+# code that they touch.
+#
+# Run by hand after a toolchain update, a dependency update or a change of the paths that
+# `sprung metrics` takes; never in CI. A stale list costs only the layout: a symbol that is no
+# longer in the binary is skipped (`benches/peer/run.sh` says how many are found).
+#
+# Usage: scripts/link-order.sh   (needs valgrind, which every machine of this kind has)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH="$HOME/.cargo/bin:$PATH"
+command -v valgrind >/dev/null || { echo "link-order: valgrind is missing (apt-get install valgrind)" >&2; exit 2; }
+# Built without the list, so that no symbol is kept only because the list named it.
+SPRUNG_LINK_ORDER=0 CARGO_TARGET_DIR=target/link-order cargo build --release --bin sprung >/dev/null 2>&1
+bin=target/link-order/release/sprung
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+printf '{}\n' >"$work/5s.json"
+printf '{"duration": 60}\n' >"$work/60s.json"
+run() {
+  valgrind --tool=callgrind --demangle=no --callgrind-out-file="$work/cg.$1" "${@:2}" >/dev/null 2>&1
+}
+run help "$bin" help
+run 5s "$bin" metrics --config "$work/5s.json"
+run 60s "$bin" metrics --config "$work/60s.json"
+# Every function callgrind saw run (its fn= and cfn= lines), kept where the binary defines it as
+# code.
+sed -nE 's/^c?fn=\([0-9]+\) (.+)$/\1/p' "$work"/cg.* | LC_ALL=C sort -u >"$work/ran"
+nm --defined-only "$bin" | awk '$2 ~ /^[tTwW]$/ { print $3 }' | LC_ALL=C sort -u >"$work/code"
+LC_ALL=C comm -12 "$work/ran" "$work/code" >scripts/link-order.txt
+echo "link-order: $(wc -l <scripts/link-order.txt) functions in scripts/link-order.txt"
