@@ -154,28 +154,36 @@ struct WkState {
 }
 
 impl WkState {
-    /// The weighted output: Σ c[j]·w[j] over j = 4 … 7 from 0.0, then the input's term (as
-    /// `WkFilter::each`).
+    /// The weighted output: Σ c[j]·w[j] over j = 4 … 7, then the input's term (as
+    /// `WkFilter::each`, but from the first term rather than from 0.0: see [`WkState::step`]). It
+    /// can differ from `each`'s only in the sign of a zero, which the moments never see (they take
+    /// y², y⁴ and |y|).
     #[inline(always)]
     unsafe fn output(&self, f: &WkLanes) -> f64 {
         let terms = _mm256_mul_pd(load(&f.c_hi), self.hi);
-        let mut y = 0.0;
-        for l in 0..L {
+        let mut y = get(terms, 0);
+        for l in 1..L {
             y += get(terms, l);
         }
         y + f.c_input * self.input
     }
 
-    /// One step from input `u0` to `u1`. Each row sums its terms from 0.0 over the columns in
-    /// order, then the input state's and the slope's, and a value below 1e-285 is flushed (as
+    /// One step from input `u0` to `u1`. Each row sums its terms over the columns in order, then
+    /// the input state's and the slope's, and a value below 1e-285 is flushed (as
     /// `WkFilter::each`). Rows 0–3 end by column 4, and the columns they would skip hold exact
     /// zeros, whose terms (zeros) change no bit of a finite sum.
+    ///
+    /// `each` starts each sum from 0.0; here it starts from the first term, one addition fewer on
+    /// the filter's loop-carried chain. 0.0 + t is t but for t = −0.0, so the two partial sums
+    /// differ only in the sign of a zero, and only while every term so far is a zero. A row's value
+    /// can then differ only as ±0, which the flush makes +0.0 in both: the state has the same bits.
     #[inline(always)]
     unsafe fn step(&mut self, f: &WkLanes, u0: f64, u1: f64) {
         let v = _mm256_set1_pd((u1 - u0) * f.inv_dt);
-        let mut lo = _mm256_setzero_pd();
-        let mut hi = _mm256_setzero_pd();
-        for j in 0..4 {
+        let b = spread(self.lo, 0);
+        let mut lo = _mm256_mul_pd(load(&f.cols[0][0]), b);
+        let mut hi = _mm256_mul_pd(load(&f.cols[0][1]), b);
+        for j in 1..4 {
             let b = spread(self.lo, j);
             lo = _mm256_add_pd(lo, _mm256_mul_pd(load(&f.cols[j][0]), b));
             hi = _mm256_add_pd(hi, _mm256_mul_pd(load(&f.cols[j][1]), b));

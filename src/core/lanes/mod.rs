@@ -3,8 +3,10 @@
 //!
 //! [`Discrete::run`] and [`WkFilter::each`] sum each row term after term, in a fixed order. Here the
 //! rows are held in lanes of four, column by column: term j of four rows is one vector multiply and
-//! one vector add, in the same order as the scalar loops. A multiply and an add are never fused, so the
-//! results have the same bits (the tests compare every bit). The Wk filter rides in the same pass: its
+//! one vector add, in the same order as the scalar loops (the filter's sums start from their first term,
+//! not from 0.0, which changes only the sign of a zero that the flush or the moments erase:
+//! `WkState::step`). A multiply and an add are never fused, so the results have the same bits (the
+//! tests compare every bit). The Wk filter rides in the same pass: its
 //! step from sample k − 1 to k is taken as soon as the body acceleration at k is out, so that its
 //! dependency chain overlaps the simulation's, and the weighted signal is never stored.
 //!
@@ -510,6 +512,31 @@ mod tests {
             c,
             dt,
         }
+    }
+
+    /// Zeros of both signs and subnormals into the filter (the echo loop's body acceleration is the
+    /// road), where its sums, which start from their first term and not from 0.0 as the scalar
+    /// loop's do (`WkState::step`), can differ from those in the sign of a zero: the flush and the
+    /// moments erase it, and every bit of the moments is the scalar loop's.
+    #[test]
+    fn signed_zeros_and_subnormals_give_the_moments_of_the_scalar_loop() {
+        let dt = 1e-3;
+        let d = echo_loop(dt);
+        let wk = WkFilter::new(dt).expect("dt");
+        let values = [-0.0, 0.0, 5e-324, -5e-324, 1e-300, -1e-300, f64::MIN_POSITIVE, 0.25];
+        let mut rng = crate::numeric::rng::Rng::new(5);
+        for case in 0..40 {
+            let len = [3, 17, 200, 1000][case % 4];
+            let zr: Vec<f64> = (0..len)
+                .map(|_| values[(rng.uniform_open0() * 8.0) as usize % 8])
+                .collect();
+            check(&d, &wk, &zr, &format!("zeros and subnormals, case {case}"));
+        }
+        check(&d, &wk, &[-0.0; 50], "all -0.0");
+        let mut zr = vec![-0.0; 300];
+        zr[100] = -5e-324;
+        zr[200] = 0.25;
+        check(&d, &wk, &zr, "-0.0, a subnormal, then a step");
     }
 
     /// Road `case` of the hostile ones: huge values, ±∞, NaN, a tail of zeros, lengths 1 to 333.
