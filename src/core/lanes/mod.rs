@@ -523,7 +523,16 @@ mod tests {
         let dt = 1e-3;
         let d = echo_loop(dt);
         let wk = WkFilter::new(dt).expect("dt");
-        let values = [-0.0, 0.0, 5e-324, -5e-324, 1e-300, -1e-300, f64::MIN_POSITIVE, 0.25];
+        let values = [
+            -0.0,
+            0.0,
+            5e-324,
+            -5e-324,
+            1e-300,
+            -1e-300,
+            f64::MIN_POSITIVE,
+            0.25,
+        ];
         let mut rng = crate::numeric::rng::Rng::new(5);
         for case in 0..40 {
             let len = [3, 17, 200, 1000][case % 4];
