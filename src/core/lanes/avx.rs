@@ -439,6 +439,40 @@ unsafe fn go<const N: usize, const G: usize>(
     Some(moments)
 }
 
+/// Whether the CPU and the OS give AVX2, as `is_x86_feature_detected!("avx2")` says, found once per
+/// process from three CPUID leaves and XCR0. std's detection reads every feature's leaves, about
+/// eight CPUID instructions, and in a virtual machine each one traps to the hypervisor (about
+/// 1.25 µs on the benchmark guest): there std's first call took 11.6–13.2 µs, this one 5.7–6.7 µs
+/// (BENCHMARKS.md, "Tenth pass").
+// CPUID's intrinsics are safe in newer Rust, and unsafe in 1.85 (the crate's MSRV).
+#[allow(unused_unsafe)]
+pub(crate) fn has_avx2() -> bool {
+    static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *AVX2.get_or_init(|| {
+        use std::arch::x86_64::{__cpuid, __cpuid_count};
+        // SAFETY: every x86-64 CPU has CPUID, and leaf 0 gives the highest leaf.
+        if unsafe { __cpuid(0) }.eax < 7 {
+            return false;
+        }
+        // SAFETY: leaf 1 exists (below 7). ECX bit 27: the OS enabled XSAVE (and XGETBV); bit 28: AVX.
+        let ecx = unsafe { __cpuid(1) }.ecx;
+        if ecx & (3 << 27) != 3 << 27 {
+            return false;
+        }
+        /// XCR0. Safety: CPUID.1:ECX.OSXSAVE must be set.
+        #[target_feature(enable = "xsave")]
+        unsafe fn xcr0() -> u64 {
+            std::arch::x86_64::_xgetbv(0)
+        }
+        // SAFETY: OSXSAVE is set (above). Bits 1 and 2: the OS saves the XMM and YMM state.
+        if unsafe { xcr0() } & 0b110 != 0b110 {
+            return false;
+        }
+        // SAFETY: leaf 7 exists (checked above). EBX bit 5: AVX2.
+        unsafe { __cpuid_count(7, 0) }.ebx & (1 << 5) != 0
+    })
+}
+
 /// Runs `f` with the pass's order and lane groups for `d`, when the CPU has AVX2 and the pass
 /// specialises that order; `lean:` for a run without traces, whose rows (N − 1 state rows and
 /// [`LEAN_OUTPUTS`] outputs) fit in fewer groups.
@@ -451,7 +485,7 @@ macro_rules! by_order {
     };
     (@groups [$g5:literal, $g6:literal, $g7:literal, $g8:literal, $g9:literal]
         $d:expr, $f:ident ( $($arg:expr),* )) => {{
-        if !std::arch::is_x86_feature_detected!("avx2") {
+        if !crate::core::lanes::avx::has_avx2() {
             return None;
         }
         // SAFETY: AVX2 was detected above.
@@ -488,6 +522,12 @@ mod tests {
     use crate::core::road;
     use crate::core::scenario::Scenario;
     use crate::core::simulate::tests::discretes;
+
+    /// The pass's own detection of AVX2 says what std's does.
+    #[test]
+    fn avx2_is_detected_as_std_detects_it() {
+        assert_eq!(has_avx2(), std::arch::is_x86_feature_detected!("avx2"));
+    }
 
     /// The paper's outputs of steps `steps` from rest, in a pass over those steps alone (as a block
     /// is re-simulated), against the same steps of a pass over the whole road.
