@@ -9,27 +9,33 @@
 # `sprung metrics` takes; never in CI. A stale list costs only the layout: a symbol that is no
 # longer in the binary is skipped (`benches/peer/run.sh` says how many are found).
 #
-# Usage: scripts/link-order.sh   (needs valgrind, which every machine of this kind has)
+# Usage: scripts/link-order.sh   (needs valgrind and nm: apt-get install valgrind binutils)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="$HOME/.cargo/bin:$PATH"
-command -v valgrind >/dev/null || { echo "link-order: valgrind is missing (apt-get install valgrind)" >&2; exit 2; }
+for tool in valgrind nm; do
+  command -v "$tool" >/dev/null || { echo "link-order: $tool is missing" >&2; exit 2; }
+done
+fail() { echo "link-order: $1 failed" >&2; exit 1; }
 # Built without the list, so that no symbol is kept only because the list named it.
-SPRUNG_LINK_ORDER=0 CARGO_TARGET_DIR=target/link-order cargo build --release --bin sprung >/dev/null 2>&1
+SPRUNG_LINK_ORDER=0 CARGO_TARGET_DIR=target/link-order cargo build --release --bin sprung --quiet ||
+  fail "cargo build"
 bin=target/link-order/release/sprung
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 printf '{}\n' >"$work/5s.json"
 printf '{"duration": 60}\n' >"$work/60s.json"
 run() {
-  valgrind --tool=callgrind --demangle=no --callgrind-out-file="$work/cg.$1" "${@:2}" >/dev/null 2>&1
+  valgrind --tool=callgrind --demangle=no --callgrind-out-file="$work/cg.$1" "${@:2}" \
+    >/dev/null 2>"$work/log.$1" || { cat "$work/log.$1" >&2; fail "callgrind on ${*:2}"; }
 }
 run help "$bin" help
 run 5s "$bin" metrics --config "$work/5s.json"
 run 60s "$bin" metrics --config "$work/60s.json"
 # Every function callgrind saw run (its fn= and cfn= lines), kept where the binary defines it as
-# code.
-sed -nE 's/^c?fn=\([0-9]+\) (.+)$/\1/p' "$work"/cg.* | LC_ALL=C sort -u >"$work/ran"
+# code. Names with LTO's numeric suffix (`name.260`) are left out: the number changes with unrelated
+# edits.
+sed -nE 's/^c?fn=\([0-9]+\) (.+)$/\1/p' "$work"/cg.* | grep -Ev '\.[0-9]+$' | LC_ALL=C sort -u >"$work/ran"
 nm --defined-only "$bin" | awk '$2 ~ /^[tTwW]$/ { print $3 }' | LC_ALL=C sort -u >"$work/code"
 LC_ALL=C comm -12 "$work/ran" "$work/code" >scripts/link-order.txt
 echo "link-order: $(wc -l <scripts/link-order.txt) functions in scripts/link-order.txt"

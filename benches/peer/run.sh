@@ -45,12 +45,15 @@ print(f"{best * 1e3:.3f}")
 PY
 }
 
-# The code layout of build.rs: how many of scripts/link-order.txt's functions the binary has (all of
-# them unless the list is stale: scripts/link-order.sh rewrites it).
+# The code layout of build.rs: how many of scripts/link-order.txt's functions the binary has, and how
+# many of those come first in its code (all of them where the layout applied). That the list is
+# current (that it names what `sprung metrics` runs now) only scripts/link-order.sh can say: it
+# rewrites the list.
 listed=$(wc -l <scripts/link-order.txt)
-found=$(nm --defined-only "$cli" | awk '$2 ~ /^[tTwW]$/ { print $3 }' | LC_ALL=C sort -u |
-  LC_ALL=C comm -12 - scripts/link-order.txt | wc -l)
-echo "link order: $found of the $listed functions of scripts/link-order.txt are in $cli"
+code() { nm -n --defined-only "$cli" | awk '$2 ~ /^[tTwW]$/ { print $3 }'; }
+found=$(code | LC_ALL=C sort -u | LC_ALL=C comm -12 - scripts/link-order.txt | wc -l)
+first=$(code | head -n "$found" | LC_ALL=C sort -u | LC_ALL=C comm -12 - scripts/link-order.txt | wc -l)
+echo "link order: $found of the $listed functions of scripts/link-order.txt are in $cli, $first of them first"
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; load $(cut -d' ' -f1-3 /proc/loadavg); $(date -u +%FT%TZ)"
 echo "python-control $("$venv/bin/python" -c 'import control; print(control.__version__)'), $(rustc --version)"
 printf '| size | python-control | sprung | ratio |\n|---|---|---|---|\n'

@@ -380,8 +380,9 @@ unsafe fn pass<const N: usize, const G: usize, const WK: bool, S: Sink<G>>(
     // Quiet steps: from rest (a pass from step 0 starts there), while the road is +0.0 at a step and
     // at the next, the state stays +0.0 and the rows are those of step 0, bit for bit (every term
     // is a coefficient times +0.0, so every row is ±0 and the same each step). So is the filter:
-    // its input is the body acceleration of step 0, ±0, and its state and output stay +0.0 (each
-    // of their sums starts from +0.0 and adds ±0 terms). Steps 1 … quiet − 1 repeat step 0's rows.
+    // its input is the body acceleration of step 0, ±0; its state stays +0.0 (every term of a row
+    // is ±0, and the flush makes the row +0.0); and its output is ±0, which adds to the moments as
+    // 0.0 does (y², y⁴ and |y| are +0.0). Steps 1 … quiet − 1 repeat step 0's rows.
     let quiet = match k {
         0 => zr[..flat_from.min(zr.len())]
             .iter()
@@ -439,14 +440,19 @@ unsafe fn go<const N: usize, const G: usize>(
     Some(moments)
 }
 
-/// Whether the CPU and the OS give AVX2, as `is_x86_feature_detected!("avx2")` says, found once per
-/// process from three CPUID leaves and XCR0. std's detection reads every feature's leaves, about
+/// Whether the CPU has AVX and AVX2 and the OS saves the YMM state (what `is_x86_feature_detected!`
+/// says of "avx2" on any CPU that has AVX2, all of which have AVX), found once per process from
+/// three CPUID leaves and XCR0. std's detection reads every feature's leaves, about
 /// eight CPUID instructions, and in a virtual machine each one traps to the hypervisor (about
 /// 1.25 µs on the benchmark guest): there std's first call took 11.6–13.2 µs, this one 5.7–6.7 µs
 /// (BENCHMARKS.md, "Tenth pass").
 // CPUID's intrinsics are safe in newer Rust, and unsafe in 1.85 (the crate's MSRV).
 #[allow(unused_unsafe)]
 pub(crate) fn has_avx2() -> bool {
+    // In an SGX enclave CPUID faults (std's detection reports nothing there either).
+    if cfg!(target_env = "sgx") {
+        return false;
+    }
     static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *AVX2.get_or_init(|| {
         use std::arch::x86_64::{__cpuid, __cpuid_count};
@@ -527,6 +533,73 @@ mod tests {
     #[test]
     fn avx2_is_detected_as_std_detects_it() {
         assert_eq!(has_avx2(), std::arch::is_x86_feature_detected!("avx2"));
+    }
+
+    /// `WkState::step` and `WkState::output`, whose sums start from their first term, against the
+    /// same step with every sum from 0.0 (as `WkFilter::each` sums), written here lane by lane:
+    /// the same state bits, and the same output but for the sign of a zero. States and inputs are
+    /// drawn from zeros of both signs, subnormals, values about the flush's 1e-285, and ordinary
+    /// and large ones; some cases do give outputs of opposite zero signs.
+    #[test]
+    fn the_filter_step_from_the_first_term_gives_the_bits_of_the_step_from_zero() {
+        if !has_avx2() {
+            return;
+        }
+        let wk = WkFilter::new(1e-3).expect("dt");
+        let f = WkLanes::new(&wk).expect("the cascade");
+        let values = [
+            -0.0, 0.0, 5e-324, -5e-324, 2e-285, -3e-286, 1e-300, 0.3, -2.0, 1e5,
+        ];
+        let mut rng = crate::numeric::rng::Rng::new(17);
+        let mut pick = || values[(rng.uniform_open0() * 10.0) as usize % 10];
+        let mut zero_signs = 0;
+        for _ in 0..20_000 {
+            let w: [f64; 8] = std::array::from_fn(|_| pick());
+            let (input, u0, u1) = (pick(), pick(), pick());
+            // SAFETY: AVX2 is there (checked above).
+            let (got, got_y) = unsafe {
+                let mut state = WkState {
+                    lo: _mm256_loadu_pd(w[..4].as_ptr()),
+                    hi: _mm256_loadu_pd(w[4..].as_ptr()),
+                    input,
+                };
+                let y = state.output(&f);
+                state.step(&f, u0, u1);
+                ([lanes_of(state.lo), lanes_of(state.hi)].concat(), y)
+            };
+            let mut want_y = 0.0;
+            for (c, x) in f.c_hi.iter().zip(&w[4..]) {
+                want_y += c * x;
+            }
+            let want_y = want_y + f.c_input * input;
+            let v = (u1 - u0) * f.inv_dt;
+            let want: Vec<f64> = (0..8)
+                .map(|r| {
+                    let (g, l) = (r / L, r % L);
+                    let mut acc = 0.0;
+                    for (j, x) in w.iter().enumerate().take(if r < 4 { 4 } else { 8 }) {
+                        acc += f.cols[j][g][l] * x;
+                    }
+                    let value = acc + f.cols[8][g][l] * input + f.gamma[g][l] * v;
+                    if value.abs() < TINY {
+                        0.0
+                    } else {
+                        value
+                    }
+                })
+                .collect();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&got), bits(&want), "{w:?}, {input}, {u0} → {u1}");
+            if got_y.is_nan() {
+                assert!(want_y.is_nan());
+            } else {
+                assert_eq!(got_y, want_y, "{w:?}, {input}");
+            }
+            if got_y == 0.0 && got_y.to_bits() != want_y.to_bits() {
+                zero_signs += 1;
+            }
+        }
+        assert!(zero_signs > 0, "no output of the other zero sign");
     }
 
     /// The paper's outputs of steps `steps` from rest, in a pass over those steps alone (as a block

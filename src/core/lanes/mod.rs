@@ -514,14 +514,19 @@ mod tests {
         }
     }
 
-    /// Zeros of both signs and subnormals into the filter (the echo loop's body acceleration is the
-    /// road), where its sums, which start from their first term and not from 0.0 as the scalar
-    /// loop's do (`WkState::step`), can differ from those in the sign of a zero: the flush and the
-    /// moments erase it, and every bit of the moments is the scalar loop's.
+    /// Zeros of both signs and subnormals into the filter, through the echo loop with the body
+    /// acceleration's other coefficients −0.0 (so that a road of −0.0 reaches the filter as −0.0:
+    /// −0.0 + (−0.0)·(+0.0) stays −0.0). The filter's sums start from their first term, not from 0.0
+    /// as the scalar loop's do (`WkState::step`), and can differ from those in the sign of a zero:
+    /// the flush and the moments erase it, and every bit of the trace and of the moments is the
+    /// scalar loops'.
     #[test]
     fn signed_zeros_and_subnormals_give_the_moments_of_the_scalar_loop() {
         let dt = 1e-3;
-        let d = echo_loop(dt);
+        let mut d = echo_loop(dt);
+        for j in 0..4 {
+            d.c[Output::BodyAccel.index() * 5 + j] = -0.0;
+        }
         let wk = WkFilter::new(dt).expect("dt");
         let values = [
             -0.0,
@@ -533,15 +538,27 @@ mod tests {
             f64::MIN_POSITIVE,
             0.25,
         ];
+        let negative_zeros = |zr: &[f64]| {
+            let trace = d.run_scalar(zr);
+            let accel = trace.get(Output::BodyAccel);
+            accel
+                .iter()
+                .filter(|a| a.to_bits() == (-0.0f64).to_bits())
+                .count()
+        };
         let mut rng = crate::numeric::rng::Rng::new(5);
+        let mut seen = 0;
         for case in 0..40 {
             let len = [3, 17, 200, 1000][case % 4];
             let zr: Vec<f64> = (0..len)
                 .map(|_| values[(rng.uniform_open0() * 8.0) as usize % 8])
                 .collect();
             check(&d, &wk, &zr, &format!("zeros and subnormals, case {case}"));
+            seen += negative_zeros(&zr);
         }
+        assert!(seen > 100, "the filter saw {seen} inputs of -0.0");
         check(&d, &wk, &[-0.0; 50], "all -0.0");
+        assert_eq!(negative_zeros(&[-0.0; 50]), 50);
         let mut zr = vec![-0.0; 300];
         zr[100] = -5e-324;
         zr[200] = 0.25;
