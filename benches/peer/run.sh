@@ -52,7 +52,9 @@ PY
 listed=$(wc -l <scripts/link-order.txt)
 code() { nm -n --defined-only "$cli" | awk '$2 ~ /^[tTwW]$/ { print $3 }'; }
 found=$(code | LC_ALL=C sort -u | LC_ALL=C comm -12 - scripts/link-order.txt | wc -l)
-first=$(code | head -n "$found" | LC_ALL=C sort -u | LC_ALL=C comm -12 - scripts/link-order.txt | wc -l)
+# (awk, not head, which would end the pipe early and fail it under pipefail)
+first=$(code | awk -v n="$found" 'NR <= n' | LC_ALL=C sort -u |
+  LC_ALL=C comm -12 - scripts/link-order.txt | wc -l)
 echo "link order: $found of the $listed functions of scripts/link-order.txt are in $cli, $first of them first"
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; load $(cut -d' ' -f1-3 /proc/loadavg); $(date -u +%FT%TZ)"
 echo "python-control $("$venv/bin/python" -c 'import control; print(control.__version__)'), $(rustc --version)"
