@@ -78,9 +78,10 @@ impl Analysis {
     /// fail where only the zeros could not be found; the poles are still found, and must be. A
     /// sampled loop of the hardware mode still finds its continuous loop's zeros, in
     /// `hardware::sampled_pole_zero`.) On x86-64 (the build of `core::lanes`) a suspension's pass
-    /// keeps summaries of blocks of samples and the tyre deflection only (`lanes::JobState::figures`), since first-touch page faults are a large part
-    /// of a one-off run's time; a sampled loop, the hardware figures and moments that overflow take
-    /// the trace, each suspension simulated into the buffers of the one before.
+    /// keeps summaries of blocks of samples and the tyre deflection only
+    /// (`lanes::JobState::figures`), since first-touch page faults are a large part of a one-off
+    /// run's time; a sampled loop, the hardware figures and moments that overflow take the trace,
+    /// each suspension simulated into the buffers of the one before.
     pub fn figures(s: &Scenario) -> Result<Figures> {
         let mut engine = Engine::default();
         let mut job = engine.begin_with(s, true)?;

@@ -289,8 +289,9 @@ impl std::ops::Deref for RoadSamples {
 /// A bump's samples written into zeroed memory, only around the bump, and the end of that window:
 /// every other sample is +0.0, as [`bump`] gives it, and a long run's flat stretches are never
 /// written (a fresh page that is only read costs far less than one written). `None` where the
-/// window around the bump is not found safely: a start before 0 (which validation rejects) or not finite, a period not finite, or
-/// times beyond 2^50 samples, where rounding could move a sample across the window's ends.
+/// window around the bump is not found safely: a start before 0 (which validation rejects) or not
+/// finite, a period not finite, or times beyond 2^50 samples, where rounding could move a sample
+/// across the window's ends.
 #[cfg(not(target_arch = "wasm32"))]
 fn bump_samples(s: &Scenario) -> Option<(Vec<f64>, usize)> {
     let n = s.steps() + 1;

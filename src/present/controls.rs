@@ -1,6 +1,7 @@
-//! The page's control panel (pure, tested natively): one table of control specs, the markup built from it, and the mapping between
-//! the controls' values and the [`Scenario`](crate::core::scenario::Scenario) (by config key path, through serde, so the names on the
-//! page are exactly the keys of `sprung --config`).
+//! The page's control panel (pure, tested natively): one table of control specs, the markup built
+//! from it, and the mapping between the controls' values and the
+//! [`Scenario`](crate::core::scenario::Scenario) (by config key path, through serde, so the names
+//! on the page are exactly the keys of `sprung --config`; see `values`).
 //!
 //! Every control is an `<input>` or `<select>` whose `name` is its config key path. A slider and its
 //! number box share the name; the slider carries `data-role="slider"` and, for log sliders,

@@ -442,10 +442,10 @@ unsafe fn go<const N: usize, const G: usize>(
 
 /// Whether the CPU has AVX and AVX2 and the OS saves the YMM state (what `is_x86_feature_detected!`
 /// says of "avx2" on any CPU that has AVX2, all of which have AVX), found once per process from
-/// three CPUID leaves and XCR0. std's detection reads every feature's leaves, about
-/// eight CPUID instructions, and in a virtual machine each one traps to the hypervisor (about
-/// 1.25 µs on the benchmark guest): there std's first call took 11.6–13.2 µs, this one 5.7–6.7 µs
-/// (BENCHMARKS.md, "Tenth pass").
+/// three CPUID leaves and XCR0. std's detection reads every feature's leaves, about eight CPUID
+/// instructions, and in a virtual machine each one traps to the hypervisor (about 1.25 µs on the
+/// benchmark guest): there std's first call took 11.6–13.2 µs, this one 5.7–6.7 µs (BENCHMARKS.md,
+/// "Tenth pass").
 // CPUID's intrinsics are safe in newer Rust, and unsafe in 1.85 (the crate's MSRV).
 #[allow(unused_unsafe)]
 pub(crate) fn has_avx2() -> bool {

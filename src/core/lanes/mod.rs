@@ -3,12 +3,12 @@
 //!
 //! [`Discrete::run`] and [`WkFilter::each`] sum each row term after term, in a fixed order. Here the
 //! rows are held in lanes of four, column by column: term j of four rows is one vector multiply and
-//! one vector add, in the same order as the scalar loops (the filter's sums start from their first term,
-//! not from 0.0, which changes only the sign of a zero that the flush or the moments erase:
+//! one vector add, in the same order as the scalar loops (the filter's sums start from their first
+//! term, not from 0.0, which changes only the sign of a zero that the flush or the moments erase:
 //! `WkState::step`). A multiply and an add are never fused, so the results have the same bits (the
-//! tests compare every bit). The Wk filter rides in the same pass: its
-//! step from sample k − 1 to k is taken as soon as the body acceleration at k is out, so that its
-//! dependency chain overlaps the simulation's, and the weighted signal is never stored.
+//! tests compare every bit). The Wk filter rides in the same pass: its step from sample k − 1 to k
+//! is taken as soon as the body acceleration at k is out, so that its dependency chain overlaps the
+//! simulation's, and the weighted signal is never stored.
 //!
 //! Steps from rest over a road of +0.0 (before a bump) repeat the first step's rows, bit for bit,
 //! and are not computed. Where the road is known to be +0.0 from some sample on (after a bump,

@@ -92,8 +92,10 @@ fn config_of<'p>(
                 Some(slot) => {
                     if !same_bits(slot, &json) {
                         // The top-level key: up to the first `.` (or `/`, see `config_slot`).
-                        let key = path.split('.').next().unwrap_or_default();
-                        changed.push(key.split('/').next().unwrap_or_default());
+                        let key = path.split(['.', '/']).next().unwrap_or_default();
+                        if !changed.contains(&key) {
+                            changed.push(key);
+                        }
                         *slot = json;
                     }
                 }
