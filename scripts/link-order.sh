@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Writes scripts/link-order.txt: the functions of the release `sprung` binary that `sprung help` and
 # `sprung metrics` (the paper's case at 5 s and at 60 s) run, one symbol a line, sorted. build.rs
-# has the linker place them first in .text, together, where rustc links with its own LLD
-# (BENCHMARKS.md, "Tenth pass"): scattered over the binary, they cost a page fault per 64 KB of
-# code that they touch.
+# has the linker place them first in .text, together, where the linker can (it tries a trivial link
+# first; BENCHMARKS.md, "Tenth pass"): scattered over the binary, they cost a page fault per 64 KB
+# of code that they touch.
 #
 # Run by hand after a toolchain update, a dependency update or a change of the paths that
 # `sprung metrics` takes; never in CI. A stale list costs only the layout: a symbol that is no
@@ -17,7 +17,8 @@ for tool in valgrind nm; do
   command -v "$tool" >/dev/null || { echo "link-order: $tool is missing" >&2; exit 2; }
 done
 fail() { echo "link-order: $1 failed" >&2; exit 1; }
-# Built without the list, so that no symbol is kept only because the list named it.
+# Built without the old list, in a target folder of its own: the new list then depends on the code
+# alone.
 SPRUNG_LINK_ORDER=0 CARGO_TARGET_DIR=target/link-order cargo build --release --bin sprung --quiet ||
   fail "cargo build"
 bin=target/link-order/release/sprung
