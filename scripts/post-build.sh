@@ -21,8 +21,9 @@ for f in "$TRUNK_STAGING_DIR"/*.wasm; do
   # The features rustc enables by default for wasm32-unknown-unknown (wasm-bindgen relies on reference types),
   # and SIMD (.cargo/config.toml enables simd128). -Os: as fast as -O3 on this code within the noise,
   # and 2.7 KB smaller gzipped (BENCHMARKS.md, "Sixth pass"). --converge repeats it until the size
-  # stops falling.
-  "$opt" -Os --converge --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
+  # stops falling. The producers and target-features sections are for tools, not browsers: 231 bytes
+  # gzipped.
+  "$opt" -Os --converge --strip-producers --strip-target-features --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
     --enable-reference-types --enable-multivalue "${names[@]}" "$f" -o "$f.opt"
   mv "$f.opt" "$f"
   echo "post-build: $("$opt" --version) -Os $(basename "$f"): $before -> $(stat -c %s "$f") bytes" >&2

@@ -387,6 +387,7 @@ impl Default for Scenario {
 }
 
 pub mod hardware;
+mod json_path;
 mod preset;
 mod validate;
 

@@ -73,10 +73,10 @@ impl Scenario {
     /// Reads a config from JSON without validating the numbers (types, keys and lengths are still checked).
     pub fn from_json_unchecked(text: &str) -> Result<Scenario> {
         let mut de = serde_json::Deserializer::from_str(text);
-        let scenario: Scenario =
-            serde_path_to_error::deserialize(&mut de).map_err(|e| Error::Parse {
-                field: path_name(&e.path().to_string()),
-                message: e.inner().to_string(),
+        let scenario =
+            <Scenario as serde::Deserialize>::deserialize(&mut de).map_err(|e| Error::Parse {
+                field: path_name(&super::json_path::error_path(text, &e)),
+                message: e.to_string(),
             })?;
         de.end().map_err(|e| Error::Parse {
             field: "config".into(),
@@ -352,7 +352,8 @@ impl Scenario {
     }
 }
 
-/// serde_path_to_error writes `.` for the root and `lqr.q[3]` for elements; we name keys `lqr.q.3`.
+/// serde_path_to_error's way of writing a path ([`super::json_path`] writes it so) as the config's
+/// errors name keys: `.` for the root becomes `config`, and `lqr.q[3]` becomes `lqr.q.3`.
 fn path_name(path: &str) -> String {
     if path.is_empty() || path == "." {
         return "config".into();
