@@ -18,6 +18,7 @@ mod canvas;
 mod dom;
 mod events;
 mod figures;
+mod frames;
 mod lessons;
 mod locus;
 mod modes;

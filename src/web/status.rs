@@ -58,6 +58,7 @@ pub(super) fn show_done(root: &Element, t: &UpdateTimes, updates: u32) {
         let _ = status.set_attribute("data-updates", &updates.to_string());
         let _ = status.set_attribute("data-engine-ms", &format!("{:.3}", t.engine_ms));
         let _ = status.set_attribute("data-remember-ms", &format!("{:.3}", t.remember_ms));
+        let _ = status.set_attribute("data-frames-kept", &super::frames::kept().to_string());
         if updates == 1 {
             // Milliseconds since navigation start, for the start-up budget.
             let _ = status.set_attribute("data-first-draw-ms", &format!("{:.1}", dom::now_ms()));

@@ -17,6 +17,7 @@ use super::canvas::{
     backing_size, canvas, context_2d, device_pixel_ratio, fit_canvas, forget_sizes, needs_refit,
 };
 use super::dom::{self, as_input, query};
+use super::frames;
 use super::locus::{self, LocusView};
 use super::tradeoff::{self, TradeoffView};
 use crate::core::analysis::Analysis;
@@ -255,11 +256,37 @@ where
         &Style,
     ) -> Result<ChartLayout, charts::ChartError>,
 {
+    let (area, st) = begin_draw(root, id)?;
+    let r = f(&area, &st);
+    end_draw(&area, id, r)
+}
+
+/// The drawing area and style of canvas `id`, with the page's store of frames set for it.
+#[inline(never)]
+fn begin_draw(
+    root: &Element,
+    id: CanvasId,
+) -> Option<(DrawingArea<PageBackend, plotters::coord::Shift>, Style)> {
     let c = canvas(root, id)?;
     let dpr = fit_canvas(&c, id);
-    let backend = PageBackend::new(c)?;
+    let store = frames::begin(id, &c);
+    let Some(backend) = PageBackend::new(c) else {
+        frames::end();
+        return None;
+    };
     let area = backend.into_drawing_area();
-    let r = f(&area, &style(dpr));
+    charts::frames::set_store(store);
+    Some((area, style(dpr)))
+}
+
+#[inline(never)]
+fn end_draw(
+    area: &DrawingArea<PageBackend, plotters::coord::Shift>,
+    id: CanvasId,
+    r: Result<ChartLayout, charts::ChartError>,
+) -> Option<ChartLayout> {
+    charts::frames::set_store(None);
+    frames::end();
     let _ = area.present();
     match r {
         Ok(l) => Some(l),

@@ -253,6 +253,36 @@ for (const [w, h] of [[1280, 800], [1024, 768]]) {
   await ready(A.page);
   same('patched figures against a freshly parsed page', await table(A.page), patched);
 
+  // Frames kept (src/web/frames.rs): moves of lqr.q.0 to and fro leave the time charts' axes as they
+  // were, so their frames, and the lines under the LQR's, are put back instead of drawn again. The
+  // charts then hold the pixels that they hold when drawn whole (at the same canvas sizes).
+  const pixels = (page) => page.evaluate(() => ['chart-travel', 'chart-accel', 'chart-disp'].map((id) => {
+    const c = document.getElementById(id);
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let h = 0;
+    for (let i = 0; i < d.length; i++) h = (Math.imul(h, 31) + d[i]) | 0;
+    return `${id} ${c.width}x${c.height} ${h}`;
+  }));
+  const framesKept = (page) => page.evaluate(() => Number(document.querySelector('#status').dataset.framesKept));
+  const move = async (v) => { n0 = await updates(A.page); await set(A.page, 'lqr.q.0', v); await settle(A.page, n0); };
+  const keptBefore = await framesKept(A.page);
+  for (const v of [q0 + 0.3, q0 + 0.01, q0 + 0.3, q0 + 0.01, q0 + 0.3]) await move(v);
+  share.frames_kept = (await framesKept(A.page)) - keptBefore;
+  if (!(share.frames_kept >= 3)) fail(`share: moves of lqr.q.0 to and fro put back ${share.frames_kept} pictures, expected at least 3`);
+  const withKept = await pixels(A.page);
+  const keptThen = await framesKept(A.page);
+  // Away and back so that nothing kept fits: another mass, where a move of lqr.q.0 keeps other
+  // pictures in place of these; the mass back; lqr.q.0 back.
+  const mass = await A.page.evaluate(() => document.querySelector('input[name="vehicle.sprung_mass"][data-role=slider]').value);
+  const setMass = async (m) => { n0 = await updates(A.page); await set(A.page, 'vehicle.sprung_mass', m); await settle(A.page, n0); };
+  await setMass(Number(mass) * 1.5);
+  await move(q0 + 0.01);
+  await setMass(mass);
+  await move(q0 + 0.3);
+  if (await framesKept(A.page) !== keptThen) fail(`share: the moves away and back put back ${(await framesKept(A.page)) - keptThen} pictures: no whole draw to compare with`);
+  same('time charts drawn with kept frames and drawn whole', withKept, await pixels(A.page));
+  console.log(`share: ${share.frames_kept} pictures put back over 5 moves of lqr.q.0; the time charts hold the pixels of a whole draw`);
+
   // Export config → the native CLI reproduces every figure cell to 1e-9.
   const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'sprung-check-'));
   const [download] = await Promise.all([A.page.waitForEvent('download', { timeout: 10000 }), A.page.click('button[data-action=export]')]);

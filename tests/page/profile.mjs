@@ -69,3 +69,20 @@ if (process.env.TREE) {
   console.log(`\ntree under ${process.env.TREE}: ${(cs_t(roots) / moves).toFixed(3)} ms per move`);
   agg(roots, Number(process.env.DEPTH || 3), '  ');
 }
+// CALLERS=name: where the time of the functions whose name contains `name` comes from, by their callers'
+// chains DEPTH (default 3) deep.
+if (process.env.CALLERS) {
+  const depth = Number(process.env.DEPTH || 3), by = new Map();
+  let all = 0;
+  for (const [id, t] of selfT) {
+    let a = id;
+    while (a !== undefined && !key(byId.get(a)).includes(process.env.CALLERS)) a = parent.get(a);
+    if (a === undefined) continue;
+    all += t;
+    const chain = [];
+    for (let p = parent.get(a); p !== undefined && chain.length < depth; p = parent.get(p)) chain.push(key(byId.get(p)).replace(/::h[0-9a-f]{16}/, '').replace(/ sprung_bg\.wasm$/, ''));
+    by.set(chain.join(' < '), (by.get(chain.join(' < ')) || 0) + t);
+  }
+  console.log(`\ncallers of ${process.env.CALLERS}: ${(all / moves).toFixed(3)} ms per move`);
+  for (const [k, t] of top(by, 25)) console.log(`${(t / moves).toFixed(3).padStart(8)}  ${k.slice(0, 240)}`);
+}

@@ -7,6 +7,7 @@ use plotters::prelude::*;
 
 use super::axis::{ChartLayout, TickAxis};
 use super::error::ChartError;
+use super::frames::{self, Kept};
 use super::style::Style;
 use super::ticks::MAX_TICKS;
 
@@ -43,7 +44,6 @@ pub(super) fn layout_of<DB: DrawingBackend>(
 }
 
 /// Builds a titled chart with axes, ticks and grid; `None` if the area is too small for one.
-#[inline(never)]
 pub(super) fn frame<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
@@ -52,6 +52,22 @@ pub(super) fn frame<DB: DrawingBackend>(
     y2: Option<&TickAxis>,
     style: &Style,
 ) -> Result<Option<(Plot<DB>, ChartLayout)>, ChartError> {
+    Ok(frame_kept(area, title, x, y, y2, style, &Vec::new)?.map(|(p, l, _)| (p, l)))
+}
+
+/// [`frame`], with the fingerprints of the layers to be drawn over it (see [`frames`], computed only
+/// if the store may have some): it may put back the frame and some of the layers, which [`Kept`]
+/// tells.
+#[inline(never)]
+pub(super) fn frame_kept<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    x: &TickAxis,
+    y: &TickAxis,
+    y2: Option<&TickAxis>,
+    style: &Style,
+    layers: &dyn Fn() -> Vec<u64>,
+) -> Result<Option<(Plot<DB>, ChartLayout, Kept)>, ChartError> {
     let (w, h) = area.dim_in_pixel();
     let f = style.font_size(0.85);
     let margin = style.px(8.0);
@@ -77,7 +93,19 @@ pub(super) fn frame<DB: DrawingBackend>(
         builder.right_y_label_area_size(y2_area.round() as i32);
     }
     let chart = builder.build_cartesian_2d(x.clone(), y.clone())?;
+    // The caption is drawn; a frame kept from an earlier draw covers it and stands for the rest.
+    let store = frames::store();
+    let (x0, y0) = area.get_base_pixel();
+    let rect = [x0, y0, w as i32, h as i32];
+    let key = store.map_or(0, |_| {
+        frames::key(rect, title, [Some(x), Some(y), y2], style)
+    });
+    let held = Kept::new(store, key, layers, rect);
+    let kept = held.has_frame();
     let mesh = |chart: &mut ChartContext<'_, DB, Cartesian2d<TickAxis, TickAxis>>| {
+        if kept {
+            return Ok(());
+        }
         chart
             .configure_mesh()
             .bold_line_style(style.grid().stroke_width(1))
@@ -100,19 +128,24 @@ pub(super) fn frame<DB: DrawingBackend>(
         Some(y2) => {
             let mut dual = chart.set_secondary_coord(x.clone(), y2.clone());
             mesh(&mut dual)?;
-            dual.configure_secondary_axes()
-                .axis_style(style.axis().stroke_width(style.stroke(1.0)))
-                .label_style(style.text(0.85))
-                .axis_desc_style(style.text(0.9))
-                .set_all_tick_mark_size(tick)
-                .y_labels(MAX_TICKS)
-                .y_desc(y2.desc.clone())
-                .draw()?;
+            if !kept {
+                dual.configure_secondary_axes()
+                    .axis_style(style.axis().stroke_width(style.stroke(1.0)))
+                    .label_style(style.text(0.85))
+                    .axis_desc_style(style.text(0.9))
+                    .set_all_tick_mark_size(tick)
+                    .y_labels(MAX_TICKS)
+                    .y_desc(y2.desc.clone())
+                    .draw()?;
+            }
             dual.plotting_area().clone()
         }
     };
+    if !kept {
+        held.drawn(None);
+    }
     let layout = layout_of(&plot, x, y, y2);
-    Ok(Some((plot, layout)))
+    Ok(Some((plot, layout, held)))
 }
 
 /// Draws a polyline given in plotted coordinates, solid or dashed.

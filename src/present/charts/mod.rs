@@ -20,7 +20,7 @@
 //!
 //! One job per file: `style` colours and looks, `error` the error type, `axis` the data ↔
 //! pixel mapping and the plotters coordinate, `ticks` tick lists and labels, `range` hulls and padding,
-//! `decimate` the per-column envelope, `pixel_path` a polyline's needless vertices, `frame` the shared frame and series helpers, `legend` the legend and
+//! `decimate` the per-column envelope, `pixel_path` a polyline's needless vertices, `frame` the shared frame and series helpers, `frames` the pictures a front-end may keep between draws, `legend` the legend and
 //! its placement, then one file per chart (`time`, `poles`, `lines`, `quarter_car`, `tradeoff`) and
 //! `svg`.
 
@@ -28,6 +28,7 @@ mod axis;
 mod decimate;
 mod error;
 mod frame;
+pub mod frames;
 mod hardware_shading;
 mod legend;
 mod lines;

@@ -7,13 +7,14 @@ use plotters::prelude::*;
 use super::axis::{ChartLayout, Scale, TickAxis};
 use super::decimate::decimate;
 use super::error::ChartError;
-use super::frame::{clear, frame, polyline, vline};
+use super::frame::{clear, frame_kept, polyline, vline};
 use super::legend::{legend, LegendEntry, Swatch};
 use super::range::{hull, join, pad};
 use super::style::{colour, Style, ROAD_COLOUR};
 use crate::core::analysis::Analysis;
 use crate::core::poles::Stability;
 use crate::core::{Output, Suspension};
+use crate::present::chart_key::Fingerprint;
 
 /// One suspension's trace in a time chart.
 struct TimeLine<'a> {
@@ -121,7 +122,24 @@ pub fn draw_time<DB: DrawingBackend>(
     let y2_axis =
         (!road_shared).then(|| TickAxis::new(Scale::Linear, pad(road_hull, 0.05), "Road zr (m)"));
 
-    let Some((plot, layout)) = frame(area, o.label(), &x_axis, &y_axis, y2_axis.as_ref(), style)?
+    // The layers a front-end may keep (see `frames`): the road with the hardware mode's shading, then
+    // each line. Not with the legend, which is placed clear of every point drawn.
+    let layers = || {
+        if style.legend {
+            Vec::new()
+        } else {
+            layer_keys(a, road, &lines)
+        }
+    };
+    let Some((plot, layout, kept)) = frame_kept(
+        area,
+        o.label(),
+        &x_axis,
+        &y_axis,
+        y2_axis.as_ref(),
+        style,
+        &layers,
+    )?
     else {
         return Ok(ChartLayout::default());
     };
@@ -141,15 +159,22 @@ pub fn draw_time<DB: DrawingBackend>(
             .collect(),
     };
     let mut drawn: Vec<(f64, f64)> = road_pts.iter().map(|&(x, y)| (x, clip(y))).collect();
-    polyline(
-        &plot,
-        drawn.clone(),
-        ROAD_COLOUR.stroke_width(style.stroke(1.5)),
-        None,
-    )?;
-    // The hardware mode's flags, under the lines.
-    let shaded = super::hardware_shading::shade(&plot, a, &x_axis, &y_axis)?;
-    for l in &lines {
+    let mut shaded = false;
+    if !kept.has_layer(0) {
+        polyline(
+            &plot,
+            drawn.clone(),
+            ROAD_COLOUR.stroke_width(style.stroke(1.5)),
+            None,
+        )?;
+        // The hardware mode's flags, under the lines.
+        shaded = super::hardware_shading::shade(&plot, a, &x_axis, &y_axis)?;
+        kept.drawn(Some(0));
+    }
+    for (i, l) in lines.iter().enumerate() {
+        if kept.has_layer(i + 1) {
+            continue;
+        }
         let pts: Vec<(f64, f64)> = decimate(t, l.y, xr, columns)
             .into_iter()
             .map(|(x, y)| (x, clip(y)))
@@ -161,6 +186,7 @@ pub fn draw_time<DB: DrawingBackend>(
             colour(l.which).stroke_width(style.stroke(2.0)),
             None,
         )?;
+        kept.drawn(Some(i + 1));
     }
     if let Some(c) = cursor {
         vline(
@@ -210,4 +236,28 @@ pub fn draw_time<DB: DrawingBackend>(
         legend(&plot, &entries, style, &drawn)?;
     }
     Ok(layout)
+}
+
+/// The fingerprints of a time chart's layers over its frame (which holds the axes, and so the clip
+/// and the road's scale): the road and every suspension's shaded spans, then each line's samples.
+fn layer_keys(a: &Analysis, road: &[f64], lines: &[TimeLine<'_>]) -> Vec<u64> {
+    let mut road_key = Fingerprint::default();
+    road_key.numbers(&a.t).numbers(road);
+    for s in &a.suspensions {
+        let spans = s.hardware.as_ref().map_or(&[][..], |h| &h.spans[..]);
+        road_key.word(spans.len() as u64);
+        for sp in spans {
+            road_key.word(sp.flag as u64).number(sp.from).number(sp.to);
+        }
+    }
+    let mut keys = vec![road_key.finish()];
+    for l in lines {
+        keys.push(
+            Fingerprint::default()
+                .word(l.which.index() as u64)
+                .numbers(l.y)
+                .finish(),
+        );
+    }
+    keys
 }
