@@ -44,6 +44,18 @@ fn draw(
     knows: bool,
     put: usize,
 ) -> (String, ChartLayout, Vec<Call>) {
+    draw_at(900, a, o, style, knows, put)
+}
+
+/// [`draw`] on an SVG `width` pixels wide.
+fn draw_at(
+    width: u32,
+    a: &Analysis,
+    o: Output,
+    style: &Style,
+    knows: bool,
+    put: usize,
+) -> (String, ChartLayout, Vec<Call>) {
     let rec: &'static Recorder = Box::leak(Box::new(Recorder {
         knows,
         put,
@@ -51,7 +63,7 @@ fn draw(
     }));
     set_store(Some(rec));
     let mut layout = ChartLayout::default();
-    let svg = to_svg(900, 420, |area| {
+    let svg = to_svg(width, 420, |area| {
         layout = draw_time(area, a, o, style, None)?;
         Ok(())
     });
@@ -142,19 +154,7 @@ fn the_keys_change_with_the_inputs_of_what_they_stand_for() {
     // The style or the size: the frame's key, and so every key.
     let big = Style { scale: 2.0, ..st };
     assert!(keys(&a, o, &big).iter().zip(&base).all(|(x, y)| x != y));
-    let (_, _, calls) = {
-        let rec: &'static Recorder = Box::leak(Box::new(Recorder {
-            knows: true,
-            put: 0,
-            calls: RefCell::new(Vec::new()),
-        }));
-        set_store(Some(rec));
-        let svg = to_svg(901, 420, |area| {
-            draw_time(area, &a, o, &st, None).map(|_| ())
-        });
-        set_store(None);
-        (svg, (), rec.calls.take())
-    };
+    let (_, _, calls) = draw_at(901, &a, o, &st, true, 0);
     assert!(calls[0].1.iter().zip(&base).all(|(x, y)| x != y));
 }
 
