@@ -10,7 +10,10 @@ use sprung::core::analysis::Analysis;
 use sprung::core::scenario::Scenario;
 use sprung::core::{Output, Suspension};
 use sprung::present::charts::frames::{set_store, FrameStore, Rect};
-use sprung::present::charts::{draw_time, to_svg, ChartLayout, Style, COLOUR_HEX, ROAD_HEX};
+use sprung::present::charts::{
+    draw_pole_zero_with, draw_time, to_svg, ChartLayout, LocusOverlay, PzView, Style, COLOUR_HEX,
+    ROAD_HEX,
+};
 
 /// One call to the store: its name, the keys and the count drawn.
 type Call = (&'static str, Vec<u64>, usize);
@@ -195,4 +198,101 @@ fn a_chart_draws_only_what_was_not_put_back_on_the_same_mapping() {
         .unwrap();
         assert_eq!(plain, whole, "{o:?}");
     }
+}
+
+/// A locus through each pole of the paper's suspensions (each pole moved along a line), with the
+/// poles themselves as its current value.
+fn locus_of(a: &Analysis) -> LocusOverlay {
+    let mut branches = Vec::new();
+    let mut current = Vec::new();
+    for s in &a.suspensions {
+        let poles: Vec<(f64, f64)> = s.pole_zero.poles.iter().map(|p| (p.re, p.im)).collect();
+        for &(re, im) in &poles {
+            let branch = (0..40)
+                .map(|k| (k != 17).then(|| (re * (0.5 + k as f64 / 40.0), im)))
+                .collect();
+            branches.push((s.which, branch));
+        }
+        current.push((s.which, poles));
+    }
+    LocusOverlay {
+        label: "locus of lqr.q.0".into(),
+        branches,
+        current,
+    }
+}
+
+/// Draws the pole-zero map of `a` (travel's zeros) with `locus`, as [`draw`] does a time chart.
+fn draw_poles(
+    a: &Analysis,
+    locus: Option<&LocusOverlay>,
+    put: usize,
+) -> (String, ChartLayout, Vec<Call>) {
+    let rec: &'static Recorder = Box::leak(Box::new(Recorder {
+        knows: true,
+        put,
+        calls: RefCell::new(Vec::new()),
+    }));
+    set_store(Some(rec));
+    let mut layout = ChartLayout::default();
+    let svg = to_svg(600, 500, |area| {
+        layout = draw_pole_zero_with(
+            area,
+            a,
+            Output::Travel,
+            &Style::default(),
+            PzView::SymLog,
+            locus,
+        )?;
+        Ok(())
+    });
+    set_store(None);
+    (svg.expect("draws"), layout, rec.calls.take())
+}
+
+#[test]
+fn the_pole_map_offers_its_locus_branches_as_a_layer_and_draws_the_rings_after_them() {
+    let a = paper();
+    let l = locus_of(&a);
+    // Without a locus: the frame alone, as every other chart.
+    let (_, _, calls) = draw_poles(&a, None, 0);
+    assert_eq!(calls[0].1.len(), 1);
+    let (whole, layout, calls) = draw_poles(&a, Some(&l), 0);
+    assert_eq!(
+        calls[0].1.len(),
+        2,
+        "the frame, then the half-plane, axes and branches"
+    );
+    let drawn: Vec<usize> = calls[1..].iter().map(|c| c.2).collect();
+    assert_eq!(drawn, [1, 2]);
+    let rings: usize = l.current.iter().map(|(_, p)| p.len()).sum();
+    let circles = |svg: &str| svg.matches("<circle").count();
+    // The current poles move: the rings change, the branches' key does not.
+    let mut moved = l.clone();
+    for (_, p) in &mut moved.current {
+        for q in p.iter_mut() {
+            q.0 *= 0.75;
+        }
+    }
+    let (_, _, moved_calls) = draw_poles(&a, Some(&moved), 0);
+    assert_eq!(moved_calls[0].1, calls[0].1);
+    // A point of a branch moves: the branches' key changes, the frame's does not.
+    let mut bent = l.clone();
+    if let Some(Some(p)) = bent.branches[0].1.get_mut(3) {
+        p.0 *= 1.0 + 1e-9;
+    }
+    let (_, _, bent_calls) = draw_poles(&a, Some(&bent), 0);
+    assert_eq!(bent_calls[0].1[0], calls[0].1[0]);
+    assert_ne!(bent_calls[0].1[1], calls[0].1[1]);
+    // With both put back: no branch, half-plane or axis is drawn, the rings and markers are, on the
+    // same mapping.
+    let (kept, kept_layout, kept_calls) = draw_poles(&a, Some(&l), 2);
+    assert_eq!(kept_layout, layout);
+    assert_eq!(kept_calls.len(), 1, "nothing drawn is reported");
+    let branch_strokes = |svg: &str| svg.matches("opacity=\"0.75\"").count();
+    assert!(branch_strokes(&whole) > 0);
+    assert_eq!(branch_strokes(&kept), 0);
+    assert_eq!(circles(&kept), circles(&whole));
+    assert!(circles(&kept) >= rings);
+    assert!(kept.len() < whole.len());
 }

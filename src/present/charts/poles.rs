@@ -6,13 +6,14 @@ use plotters::prelude::*;
 
 use super::axis::{ChartLayout, Scale, TickAxis};
 use super::error::ChartError;
-use super::frame::{clear, frame, polyline, vline, Plot};
+use super::frame::{clear, frame_kept, polyline, vline, Plot};
 use super::legend::{legend, LegendEntry, Swatch};
 use super::range::{hull, join, pad};
 use super::style::{colour, Style, RHP_ALPHA, RHP_COLOUR};
 use crate::core::analysis::Analysis;
 use crate::core::poles::Stability;
 use crate::core::{Output, Suspension};
+use crate::present::chart_key::Fingerprint;
 
 /// The scale s0 of the symmetric-log pole-zero view, rad/s: the axis is asinh(x / s0).
 pub const SYMLOG_S0: f64 = 1.0;
@@ -133,41 +134,51 @@ pub fn draw_pole_zero_with<DB: DrawingBackend>(
         ..TickAxis::new(scale, yr, "")
     };
     let title = format!("Poles and zeros: {}", o.label());
-    let Some((plot, layout)) = frame(area, &title, &x_axis, &y_axis, None, style)? else {
+    // With a locus, a front-end may keep the half-plane, the axes and the locus's branches (see
+    // `frames`): they stay while the slider moves along the locus; its rings and the markers do not.
+    let layers = || locus.map_or_else(Vec::new, |l| vec![branches_key(l)]);
+    let Some((plot, layout, kept)) =
+        frame_kept(area, &title, &x_axis, &y_axis, None, style, &layers)?
+    else {
         return Ok(ChartLayout::default());
     };
     let (xlo, xhi, ylo, yhi) = (x_axis.lo, x_axis.hi, y_axis.lo, y_axis.hi);
-
-    // Right half-plane, then the axes.
-    if xhi > 0.0 {
-        plot.draw(&Rectangle::new(
-            [(xlo.max(0.0), yhi), (xhi, ylo)],
-            RHP_COLOUR.mix(RHP_ALPHA).filled(),
-        ))?;
-    }
-    if ylo <= 0.0 && yhi >= 0.0 {
-        polyline(
-            &plot,
-            vec![(xlo, 0.0), (xhi, 0.0)],
-            style.axis().mix(0.5).stroke_width(1),
-            None,
-        )?;
-    }
-    vline(
-        &plot,
-        &x_axis,
-        &y_axis,
-        0.0,
-        style.axis().stroke_width(style.stroke(1.0)),
-        None,
-    )?;
-
     let inside = |re: f64, im: f64| {
         let (u, v) = (scale.forward(re), scale.forward(im));
         finite(u, v) && u >= xlo && u <= xhi && v >= ylo && v <= yhi
     };
+
+    if !kept.has_layer(0) {
+        // Right half-plane, then the axes.
+        if xhi > 0.0 {
+            plot.draw(&Rectangle::new(
+                [(xlo.max(0.0), yhi), (xhi, ylo)],
+                RHP_COLOUR.mix(RHP_ALPHA).filled(),
+            ))?;
+        }
+        if ylo <= 0.0 && yhi >= 0.0 {
+            polyline(
+                &plot,
+                vec![(xlo, 0.0), (xhi, 0.0)],
+                style.axis().mix(0.5).stroke_width(1),
+                None,
+            )?;
+        }
+        vline(
+            &plot,
+            &x_axis,
+            &y_axis,
+            0.0,
+            style.axis().stroke_width(style.stroke(1.0)),
+            None,
+        )?;
+        if let Some(l) = locus {
+            draw_branches(&plot, l, scale, &inside, style)?;
+        }
+        kept.drawn(Some(0));
+    }
     if let Some(l) = locus {
-        draw_locus(&plot, l, scale, &inside, style)?;
+        draw_rings(&plot, l, scale, &inside, style)?;
     }
     let r = style.px(4.5).round() as i32;
     let mut outside = 0usize;
@@ -276,9 +287,8 @@ pub fn draw_pole_zero_with<DB: DrawingBackend>(
     Ok(layout)
 }
 
-/// The locus's branches (split where a value has no poles or leaves the view), its chevrons and the
-/// rings around the current poles.
-fn draw_locus<DB: DrawingBackend>(
+/// The locus's branches (split where a value has no poles or leaves the view) and its chevrons.
+fn draw_branches<DB: DrawingBackend>(
     plot: &Plot<DB>,
     l: &LocusOverlay,
     scale: Scale,
@@ -334,6 +344,34 @@ fn draw_locus<DB: DrawingBackend>(
             )?;
         }
     }
+    Ok(())
+}
+
+/// The fingerprint of a locus's branches (the layer of the pole-zero map that a front-end may keep).
+fn branches_key(l: &LocusOverlay) -> u64 {
+    let mut f = Fingerprint::default();
+    f.word(l.branches.len() as u64);
+    for (which, branch) in &l.branches {
+        f.word(which.index() as u64).word(branch.len() as u64);
+        for p in branch {
+            match p {
+                Some((re, im)) => f.word(1).number(*re).number(*im),
+                None => f.word(0),
+            };
+        }
+    }
+    f.finish()
+}
+
+/// The rings around the current poles of a locus.
+fn draw_rings<DB: DrawingBackend>(
+    plot: &Plot<DB>,
+    l: &LocusOverlay,
+    scale: Scale,
+    inside: &dyn Fn(f64, f64) -> bool,
+    style: &Style,
+) -> Result<(), ChartError> {
+    let at = |(re, im): (f64, f64)| (scale.forward(re), scale.forward(im));
     let ring = style.px(8.0).round() as u32;
     for (which, poles) in &l.current {
         for p in poles {
