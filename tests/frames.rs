@@ -6,13 +6,16 @@
 use std::cell::RefCell;
 use std::sync::Arc;
 
+use plotters::coord::Shift;
+use plotters::prelude::{DrawingArea, SVGBackend};
+
 use sprung::core::analysis::Analysis;
 use sprung::core::scenario::Scenario;
 use sprung::core::{Output, Suspension};
 use sprung::present::charts::frames::{set_store, FrameStore, Rect};
 use sprung::present::charts::{
-    draw_pole_zero_with, draw_time, to_svg, ChartLayout, LocusOverlay, PzView, Style, COLOUR_HEX,
-    ROAD_HEX,
+    draw_pole_zero_with, draw_time, to_svg, ChartError, ChartLayout, LocusOverlay, PzView, Style,
+    COLOUR_HEX, ROAD_HEX,
 };
 
 /// One call to the store: its name, the keys and the count drawn.
@@ -59,6 +62,20 @@ fn draw_at(
     knows: bool,
     put: usize,
 ) -> (String, ChartLayout, Vec<Call>) {
+    recorded(width, 420, knows, put, |area| {
+        draw_time(area, a, o, style, None)
+    })
+}
+
+/// Draws with `f` on an SVG of `width` × `height` with a recorder that puts back `put` keys' worth:
+/// the SVG, the layout and the calls.
+fn recorded(
+    width: u32,
+    height: u32,
+    knows: bool,
+    put: usize,
+    f: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<ChartLayout, ChartError>,
+) -> (String, ChartLayout, Vec<Call>) {
     let rec: &'static Recorder = Box::leak(Box::new(Recorder {
         knows,
         put,
@@ -66,8 +83,8 @@ fn draw_at(
     }));
     set_store(Some(rec));
     let mut layout = ChartLayout::default();
-    let svg = to_svg(width, 420, |area| {
-        layout = draw_time(area, a, o, style, None)?;
+    let svg = to_svg(width, height, |area| {
+        layout = f(area)?;
         Ok(())
     });
     set_store(None);
@@ -228,26 +245,16 @@ fn draw_poles(
     locus: Option<&LocusOverlay>,
     put: usize,
 ) -> (String, ChartLayout, Vec<Call>) {
-    let rec: &'static Recorder = Box::leak(Box::new(Recorder {
-        knows: true,
-        put,
-        calls: RefCell::new(Vec::new()),
-    }));
-    set_store(Some(rec));
-    let mut layout = ChartLayout::default();
-    let svg = to_svg(600, 500, |area| {
-        layout = draw_pole_zero_with(
+    recorded(600, 500, true, put, |area| {
+        draw_pole_zero_with(
             area,
             a,
             Output::Travel,
             &Style::default(),
             PzView::SymLog,
             locus,
-        )?;
-        Ok(())
-    });
-    set_store(None);
-    (svg.expect("draws"), layout, rec.calls.take())
+        )
+    })
 }
 
 #[test]

@@ -5,7 +5,7 @@
 //!
 //! The page combines a chart's key with its canvas size and style ([`Fingerprint::size`]).
 
-use crate::core::analysis::Analysis;
+use crate::core::analysis::{Analysis, SuspensionResult};
 use crate::core::Output;
 use crate::present::charts::PzView;
 
@@ -54,6 +54,16 @@ impl Fingerprint {
             .number(scale)
     }
 
+    /// The hardware mode's shaded spans of a suspension (none outside that mode).
+    pub fn shaded_spans(&mut self, s: &SuspensionResult) -> &mut Self {
+        let spans = s.hardware.as_ref().map_or(&[][..], |h| &h.spans[..]);
+        self.word(spans.len() as u64);
+        for sp in spans {
+            self.word(sp.flag as u64).number(sp.from).number(sp.to);
+        }
+        self
+    }
+
     pub fn finish(&self) -> u64 {
         self.0
     }
@@ -69,11 +79,7 @@ pub fn time_chart(a: &Analysis, o: Output) -> Fingerprint {
         f.word(s.which.index() as u64)
             .word(s.pole_zero.stability as u64)
             .numbers(s.trace.get(o));
-        let spans = s.hardware.as_ref().map_or(&[][..], |h| &h.spans[..]);
-        f.word(spans.len() as u64);
-        for sp in spans {
-            f.word(sp.flag as u64).number(sp.from).number(sp.to);
-        }
+        f.shaded_spans(s);
     }
     f
 }

@@ -73,6 +73,11 @@ impl PageBackend {
         })
     }
 
+    /// The canvas's 2D context.
+    pub fn context(&self) -> &CanvasRenderingContext2d {
+        &self.context
+    }
+
     fn stroke_style<S: BackendStyle>(&mut self, style: &S) {
         let key = (color_key(style.color()), style.stroke_width());
         if self.pen.stroke != Some(key) {

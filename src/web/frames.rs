@@ -55,13 +55,16 @@ fn context_of(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
     canvas.get_context("2d").ok()??.dyn_into().ok()
 }
 
-/// The store for a draw on canvas `id` (until [`end`]).
-pub(super) fn begin(id: CanvasId, canvas: &HtmlCanvasElement) -> Option<&'static dyn FrameStore> {
+/// The store for a draw on canvas `id`, whose 2D context is `cx` (until [`end`]).
+pub(super) fn begin(
+    id: CanvasId,
+    canvas: HtmlCanvasElement,
+    cx: CanvasRenderingContext2d,
+) -> &'static dyn FrameStore {
     let page = PAGE.with(|p| *p);
-    let cx = context_of(canvas)?;
-    page.target.replace(Some((id as usize, canvas.clone(), cx)));
+    page.target.replace(Some((id as usize, canvas, cx)));
     page.next.set(0);
-    Some(page)
+    page
 }
 
 /// The frames put back since the page loaded.

@@ -269,13 +269,10 @@ fn begin_draw(
 ) -> Option<(DrawingArea<PageBackend, plotters::coord::Shift>, Style)> {
     let c = canvas(root, id)?;
     let dpr = fit_canvas(&c, id);
-    let store = frames::begin(id, &c);
-    let Some(backend) = PageBackend::new(c) else {
-        frames::end();
-        return None;
-    };
+    let backend = PageBackend::new(c.clone())?;
+    let store = frames::begin(id, c, backend.context().clone());
     let area = backend.into_drawing_area();
-    charts::frames::set_store(store);
+    charts::frames::set_store(Some(store));
     Some((area, style(dpr)))
 }
 

@@ -150,17 +150,21 @@ pub fn draw_time<DB: DrawingBackend>(
     let yspan = yhi - ylo;
     let clip = |v: f64| v.clamp(ylo - yspan, yhi + yspan);
 
-    // Road first, underneath.
-    let road_pts: Vec<(f64, f64)> = match &y2_axis {
-        None => decimate(t, road, xr, columns),
-        Some(y2) => decimate(t, road, xr, columns)
-            .into_iter()
-            .map(|(x, r)| (x, ylo + (r - y2.lo) / (y2.hi - y2.lo) * yspan))
-            .collect(),
-    };
-    let mut drawn: Vec<(f64, f64)> = road_pts.iter().map(|&(x, y)| (x, clip(y))).collect();
+    // Road first, underneath (not read at all when it is kept: the legend, which places itself clear
+    // of the points drawn, is never drawn with kept layers).
+    let mut drawn: Vec<(f64, f64)> = Vec::new();
     let mut shaded = false;
     if !kept.has_layer(0) {
+        drawn = match &y2_axis {
+            None => decimate(t, road, xr, columns),
+            Some(y2) => decimate(t, road, xr, columns)
+                .into_iter()
+                .map(|(x, r)| (x, ylo + (r - y2.lo) / (y2.hi - y2.lo) * yspan))
+                .collect(),
+        };
+        for p in &mut drawn {
+            p.1 = clip(p.1);
+        }
         polyline(
             &plot,
             drawn.clone(),
@@ -244,11 +248,7 @@ fn layer_keys(a: &Analysis, road: &[f64], lines: &[TimeLine<'_>]) -> Vec<u64> {
     let mut road_key = Fingerprint::default();
     road_key.numbers(&a.t).numbers(road);
     for s in &a.suspensions {
-        let spans = s.hardware.as_ref().map_or(&[][..], |h| &h.spans[..]);
-        road_key.word(spans.len() as u64);
-        for sp in spans {
-            road_key.word(sp.flag as u64).number(sp.from).number(sp.to);
-        }
+        road_key.shaded_spans(s);
     }
     let mut keys = vec![road_key.finish()];
     for l in lines {
