@@ -80,6 +80,12 @@ pub(super) fn mark_warm(root: &Element) {
 /// Shows `errors` (replacing the ones shown): each next to its control, which is marked invalid, and
 /// all of them in `#error`. No errors clear the messages.
 pub(super) fn show_errors(root: &Element, errors: &[FieldError]) {
+    // `root` carries ERRORS_SHOWN from the first message shown until they are cleared: without it
+    // there is nothing to clear, and no errors means nothing to do (finding what to clear is two
+    // selector queries over the whole page, a third of a millisecond of every slider move).
+    if errors.is_empty() && !root.has_attribute(ERRORS_SHOWN) {
+        return;
+    }
     // Only the messages shown (clearing every control's, most of them empty, was a call each).
     for el in query_all(root, ".field-error:not(:empty)") {
         el.set_text_content(None);
@@ -109,9 +115,14 @@ pub(super) fn show_errors(root: &Element, errors: &[FieldError]) {
         summary.push(message.clone());
     }
     let text = if summary.is_empty() {
+        let _ = root.remove_attribute(ERRORS_SHOWN);
         String::new()
     } else {
+        let _ = root.set_attribute(ERRORS_SHOWN, "");
         format!("{} — showing the last good result.", summary.join("; "))
     };
     dom::set_text(root, &ElementId::Error.selector(), &text);
 }
+
+/// The attribute of the page's root while [`show_errors`] shows messages (only it writes them).
+const ERRORS_SHOWN: &str = "data-errors-shown";
