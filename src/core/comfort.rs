@@ -150,7 +150,7 @@ pub fn wk_state_space() -> (DMatrix<f64>, DVector<f64>, DVector<f64>, f64) {
 
 /// The row pattern of the discretised cascade (see [`WkFilter::each`]).
 const CASCADE_ENDS: [usize; 8] = [2, 2, 4, 4, 6, 6, 8, 8];
-const CASCADE_C_START: usize = 4;
+pub(crate) const CASCADE_C_START: usize = 4;
 
 /// Wk discretised exactly at one time step for a piecewise-linear input (see the module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -213,7 +213,7 @@ impl WkFilter {
     /// Whether the pattern `ends`, `c_start` (see [`WkFilter::pattern`]) is the cascade's, the one
     /// that [`WkFilter::each`] and [`crate::core::lanes`] fix at compile time.
     fn is_cascade(&self, ends: &[usize], c_start: usize) -> bool {
-        self.n == 9 && ends == CASCADE_ENDS && c_start == CASCADE_C_START
+        self.n == CASCADE_N && ends == CASCADE_ENDS && c_start == CASCADE_C_START
     }
 
     /// The weighted signal of `u` (one value per sample, linear between), from rest.
@@ -258,62 +258,21 @@ impl WkFilter {
         (ends, c_start)
     }
 
-    /// [`WkFilter::each`] for the cascade's own pattern, in fixed-size arrays.
-    fn each_cascade(&self, u: &[f64], mut f: impl FnMut(usize, f64)) {
-        const N: usize = 9;
-        const M: usize = N - 1;
-        let mut phi = [[0.0; N]; M];
+    /// [`WkFilter::each`] for the cascade's own pattern, in fixed-size arrays ([`cascade`]; the
+    /// page's wasm takes it in pairs of rows, with the same bits).
+    fn each_cascade(&self, u: &[f64], f: impl FnMut(usize, f64)) {
+        let mut phi = [[0.0; CASCADE_N]; CASCADE_N - 1];
         for (i, row) in phi.iter_mut().enumerate() {
-            row.copy_from_slice(&self.phi[i * N..(i + 1) * N]);
+            row.copy_from_slice(&self.phi[i * CASCADE_N..(i + 1) * CASCADE_N]);
         }
-        let mut gamma = [0.0; M];
-        gamma.copy_from_slice(&self.gamma[..M]);
-        let mut c = [0.0; N];
-        c.copy_from_slice(&self.c[..N]);
-        /// Row `i` of the next state, summed over its first `E` states, then the input state and the
-        /// input's slope; a value this small is flushed to zero (see `each_dynamic`).
-        #[inline(always)]
-        fn row<const E: usize>(p: &[f64; N], x: &[f64; N], g: f64, v: f64) -> f64 {
-            let mut acc = 0.0;
-            for j in 0..E {
-                acc += p[j] * x[j];
-            }
-            let value = acc + p[M] * x[M] + g * v;
-            if value.abs() < 1e-285 {
-                0.0
-            } else {
-                value
-            }
-        }
-        let mut x = [0.0; N];
-        let Some(&u0) = u.first() else {
-            return;
-        };
-        x[M] = u0;
-        let inv_dt = 1.0 / self.dt;
-        let last = u.len() - 1;
-        for k in 0..u.len() {
-            let mut y = 0.0;
-            for j in CASCADE_C_START..M {
-                y += c[j] * x[j];
-            }
-            f(k, y + c[M] * x[M]);
-            if k == last {
-                break;
-            }
-            let v = (u[k + 1] - u[k]) * inv_dt;
-            x = [
-                row::<2>(&phi[0], &x, gamma[0], v),
-                row::<2>(&phi[1], &x, gamma[1], v),
-                row::<4>(&phi[2], &x, gamma[2], v),
-                row::<4>(&phi[3], &x, gamma[3], v),
-                row::<6>(&phi[4], &x, gamma[4], v),
-                row::<6>(&phi[5], &x, gamma[5], v),
-                row::<8>(&phi[6], &x, gamma[6], v),
-                row::<8>(&phi[7], &x, gamma[7], v),
-                u[k + 1],
-            ];
-        }
+        let mut gamma = [0.0; CASCADE_N - 1];
+        gamma.copy_from_slice(&self.gamma[..CASCADE_N - 1]);
+        let mut c = [0.0; CASCADE_N];
+        c.copy_from_slice(&self.c[..CASCADE_N]);
+        #[cfg(target_arch = "wasm32")]
+        crate::core::lanes::pairs::cascade(&phi, &gamma, &c, self.dt, u, f);
+        #[cfg(not(target_arch = "wasm32"))]
+        cascade(&phi, &gamma, &c, self.dt, u, f);
     }
 
     /// [`WkFilter::each`] for any pattern `ends`, `c_start` (see [`WkFilter::pattern`]).
@@ -360,6 +319,68 @@ impl WkFilter {
             std::mem::swap(&mut x, &mut next);
             x[m] = u[k + 1];
         }
+    }
+}
+
+/// The states of the cascade's filter, with the input (see [`WkFilter::each`]).
+pub(crate) const CASCADE_N: usize = 9;
+
+/// [`WkFilter::each`] for the cascade's pattern: Φ's rows but the input's, Γ's and the output row, in
+/// fixed-size arrays, at step `dt`.
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+pub(crate) fn cascade(
+    phi: &[[f64; CASCADE_N]; CASCADE_N - 1],
+    gamma: &[f64; CASCADE_N - 1],
+    c: &[f64; CASCADE_N],
+    dt: f64,
+    u: &[f64],
+    mut f: impl FnMut(usize, f64),
+) {
+    const N: usize = CASCADE_N;
+    const M: usize = N - 1;
+    /// Row `i` of the next state, summed over its first `E` states, then the input state and the
+    /// input's slope; a value this small is flushed to zero (see `each_dynamic`).
+    #[inline(always)]
+    fn row<const E: usize>(p: &[f64; N], x: &[f64; N], g: f64, v: f64) -> f64 {
+        let mut acc = 0.0;
+        for j in 0..E {
+            acc += p[j] * x[j];
+        }
+        let value = acc + p[M] * x[M] + g * v;
+        if value.abs() < 1e-285 {
+            0.0
+        } else {
+            value
+        }
+    }
+    let mut x = [0.0; N];
+    let Some(&u0) = u.first() else {
+        return;
+    };
+    x[M] = u0;
+    let inv_dt = 1.0 / dt;
+    let last = u.len() - 1;
+    for k in 0..u.len() {
+        let mut y = 0.0;
+        for j in CASCADE_C_START..M {
+            y += c[j] * x[j];
+        }
+        f(k, y + c[M] * x[M]);
+        if k == last {
+            break;
+        }
+        let v = (u[k + 1] - u[k]) * inv_dt;
+        x = [
+            row::<2>(&phi[0], &x, gamma[0], v),
+            row::<2>(&phi[1], &x, gamma[1], v),
+            row::<4>(&phi[2], &x, gamma[2], v),
+            row::<4>(&phi[3], &x, gamma[3], v),
+            row::<6>(&phi[4], &x, gamma[4], v),
+            row::<6>(&phi[5], &x, gamma[5], v),
+            row::<8>(&phi[6], &x, gamma[6], v),
+            row::<8>(&phi[7], &x, gamma[7], v),
+            u[k + 1],
+        ];
     }
 }
 

@@ -94,11 +94,20 @@ impl Discrete {
         if let Some((trace, _)) = crate::core::lanes::run(self, None, zr, 0) {
             return trace;
         }
+        // The page's wasm takes the same loop in pairs of rows (simd128), with the same bits.
+        #[cfg(target_arch = "wasm32")]
+        if let Some(trace) = crate::core::lanes::pairs::simulate(self, zr) {
+            return trace;
+        }
         self.run_scalar(zr)
     }
 
     /// [`Discrete::run`] without the lanes.
     pub(crate) fn run_scalar(&self, zr: &[f64]) -> Trace {
+        // The wasm reaches this only for what the pairs decline: orders the fixed loops do not take.
+        #[cfg(target_arch = "wasm32")]
+        return self.run_generic(zr);
+        #[cfg(not(target_arch = "wasm32"))]
         match self.n {
             5 => self.run_fixed::<5>(zr),
             6 => self.run_fixed::<6>(zr),
@@ -149,6 +158,7 @@ impl Discrete {
 
     /// The loop for order `N`: Φ and C stored by column, so that one pass over x computes the next state
     /// and the five outputs together, every row summed over j = 0, 1, … as in [`Discrete::run_generic`].
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     fn run_fixed<const N: usize>(&self, zr: &[f64]) -> Trace {
         if self.phi.len() != N * N || self.gamma.len() != N || self.c.len() != 5 * N {
             return self.run_generic(zr);
@@ -223,9 +233,20 @@ impl Discrete {
 pub(crate) const REST_BELOW: f64 = 1e-280;
 
 /// Whether the state `x` (without the road state) is at rest over a step from road sample `z0` to `z1`.
+/// A plain loop: at the page's opt-level "z", `Iterator::all` and its closure are two calls a step.
 #[inline(always)]
-fn at_rest(x: &[f64], z0: f64, z1: f64) -> bool {
-    z0 == 0.0 && z1 == 0.0 && x.iter().all(|v| v.abs() < REST_BELOW)
+pub(crate) fn at_rest(x: &[f64], z0: f64, z1: f64) -> bool {
+    if z0 != 0.0 || z1 != 0.0 {
+        return false;
+    }
+    for v in x {
+        // A NaN is not at rest.
+        if v.abs() < REST_BELOW {
+            continue;
+        }
+        return false;
+    }
+    true
 }
 
 /// Below this magnitude one state entry is set to zero (see `Discrete::run`): 1e5 below [`REST_BELOW`],
@@ -235,7 +256,7 @@ pub(crate) const TINY: f64 = 1e-285;
 
 /// Sets the state to zero at rest, and otherwise any entry below [`TINY`] (see `Discrete::run`).
 #[inline(always)]
-fn flush(x: &mut [f64], at_rest: bool) {
+pub(crate) fn flush(x: &mut [f64], at_rest: bool) {
     if at_rest {
         x.fill(0.0);
     } else {

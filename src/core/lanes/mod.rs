@@ -22,7 +22,8 @@
 //!
 //! Only with AVX2 (detected at run time), for the orders that [`Discrete::run`] specialises (5 to 9) and
 //! for the filter of [`crate::core::comfort::wk_state_space`]; anything else, and the wasm build, takes
-//! the scalar loops ([`run`] returns `None`).
+//! the scalar loops ([`run`] returns `None`). The wasm build takes them in pairs of rows ([`pairs`]:
+//! simd128's two lanes), with the same bits.
 
 use crate::core::comfort::{Comfort, Moments, WkFilter};
 use crate::core::metrics::StepMetrics;
@@ -267,6 +268,8 @@ mod avx;
 mod blocks;
 #[cfg(target_arch = "x86_64")]
 mod huge;
+#[cfg(any(target_arch = "wasm32", test))]
+pub(crate) mod pairs;
 
 #[cfg(test)]
 mod tests {
