@@ -63,11 +63,11 @@ fn unweighted_free_mode(vehicle: &Vehicle, q: &[f64]) -> Option<String> {
     None
 }
 
-/// The plant's poles as pairs, remembered for the last plant ([`memo::last`]): a map of designs or a
-/// locus over Q and R solves many designs on one plant.
+/// The plant's poles as pairs, remembered for the last few plants ([`memo::last`]): a map of designs
+/// or a locus over Q and R solves many designs on one plant.
 fn open_loop_poles(a: &DMatrix<f64>) -> Result<Vec<[f64; 2]>> {
     thread_local! {
-        static LAST: memo::Slot<Result<Vec<[f64; 2]>>> = const { std::cell::RefCell::new(None) };
+        static LAST: memo::Slot<Result<Vec<[f64; 2]>>> = const { std::cell::RefCell::new(Vec::new()) };
     }
     memo::last(&LAST, &[a], || Ok(pairs(&eigenvalues(a)?)))
 }

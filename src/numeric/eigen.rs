@@ -23,12 +23,12 @@ pub struct BalancedSchur {
     pub eigenvalues: Vec<Complex<f64>>,
 }
 
-/// [`BalancedSchur`] of a non-empty square matrix, remembered for the last matrix ([`memo::last`]): an
-/// LQR design's acceptance test finds the closed loop's, and the random-road figures that follow on
-/// the same loop (bit for bit) use it again.
+/// [`BalancedSchur`] of a non-empty square matrix, remembered for the last few matrices
+/// ([`memo::last`]): an LQR design's acceptance test finds the closed loop's, and the random-road
+/// figures that follow on the same loop (bit for bit) use it again.
 pub fn balanced_schur(m: &DMatrix<f64>) -> Result<Rc<BalancedSchur>> {
     thread_local! {
-        static LAST: memo::Slot<Result<Rc<BalancedSchur>>> = const { std::cell::RefCell::new(None) };
+        static LAST: memo::Slot<Result<Rc<BalancedSchur>>> = const { std::cell::RefCell::new(Vec::new()) };
     }
     memo::last(&LAST, &[m], || compute_balanced_schur(m).map(Rc::new))
 }

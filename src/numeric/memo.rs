@@ -1,14 +1,20 @@
-//! A one-entry memo of a pure function of matrices: the last arguments (compared bit for bit) and the
-//! value computed for them. A map of designs, a locus or a tuner solves many problems on one plant;
-//! what depends only on the plant is then computed once.
+//! A small memo of a pure function of matrices: the last few arguments (compared bit for bit) and the
+//! values computed for them. A map of designs, a locus or a tuner solves many problems on one plant;
+//! what depends only on the plant is then computed once. A slider move solves two Riccati equations
+//! on two plants (the design's and the bound's augmented one), so one entry would be evicted by the
+//! other on every move: [`KEPT`] entries are kept, the most recently used first.
 
 use std::cell::RefCell;
 use std::thread::LocalKey;
 
 use nalgebra::DMatrix;
 
-/// The last key and value of one memoised function (one per thread, in a `thread_local!`).
-pub type Slot<V> = RefCell<Option<(Vec<u64>, V)>>;
+/// The last keys and values of one memoised function, the most recently used first (one per thread,
+/// in a `thread_local!`).
+pub type Slot<V> = RefCell<Vec<(Vec<u64>, V)>>;
+
+/// How many arguments a [`Slot`] keeps.
+pub const KEPT: usize = 4;
 
 /// The key of a list of matrices: their shapes and the bits of their entries.
 fn key(args: &[&DMatrix<f64>]) -> Vec<u64> {
@@ -21,7 +27,7 @@ fn key(args: &[&DMatrix<f64>]) -> Vec<u64> {
     k
 }
 
-/// `f()` for the matrices `args`, or the value kept in `slot` when its key is the same bits.
+/// `f()` for the matrices `args`, or the value kept in `slot` for a key of the same bits.
 pub fn last<V: Clone + 'static>(
     slot: &'static LocalKey<Slot<V>>,
     args: &[&DMatrix<f64>],
@@ -29,16 +35,23 @@ pub fn last<V: Clone + 'static>(
 ) -> V {
     let k = key(args);
     let kept = slot.with(|s| {
-        s.borrow()
-            .as_ref()
-            .filter(|(kk, _)| *kk == k)
-            .map(|(_, v)| v.clone())
+        let mut s = s.borrow_mut();
+        let i = s.iter().position(|(kk, _)| *kk == k)?;
+        let entry = s.remove(i);
+        let v = entry.1.clone();
+        s.insert(0, entry);
+        Some(v)
     });
     if let Some(v) = kept {
         return v;
     }
+    // Not borrowed while `f` runs (it may use other slots).
     let v = f();
-    slot.with(|s| *s.borrow_mut() = Some((k, v.clone())));
+    slot.with(|s| {
+        let mut s = s.borrow_mut();
+        s.insert(0, (k, v.clone()));
+        s.truncate(KEPT);
+    });
     v
 }
 
@@ -48,7 +61,7 @@ mod tests {
     use std::cell::Cell;
 
     thread_local! {
-        static SLOT: Slot<f64> = const { RefCell::new(None) };
+        static SLOT: Slot<f64> = const { RefCell::new(Vec::new()) };
     }
 
     #[test]
@@ -74,5 +87,21 @@ mod tests {
         let d = DMatrix::from_row_slice(1, 4, &[1.0, 2.0, 3.0, 4.0]);
         let _ = sum(&d);
         assert_eq!(calls.get(), 4);
+        // Two arguments taken in turn are both kept (b and c are still there).
+        for _ in 0..3 {
+            assert_eq!(sum(&a), 10.0);
+            assert_eq!(sum(&b), 8.0);
+            assert_eq!(sum(&c), 8.0);
+        }
+        assert_eq!(calls.get(), 4);
+        // A fifth argument evicts the least recently used one (d), which is then computed again.
+        let e = DMatrix::from_row_slice(1, 1, &[5.0]);
+        assert_eq!(sum(&e), 5.0);
+        assert_eq!(calls.get(), 5);
+        let _ = sum(&a);
+        assert_eq!(calls.get(), 5);
+        let _ = sum(&d);
+        assert_eq!(calls.get(), 6);
+        SLOT.with(|s| assert_eq!(s.borrow().len(), KEPT));
     }
 }

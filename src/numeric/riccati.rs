@@ -136,10 +136,10 @@ pub fn check_stabilisable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<()> {
     Ok(())
 }
 
-/// [`check_stabilisable`], remembering the verdict for the last (A, B) ([`memo::last`]).
+/// [`check_stabilisable`], remembering the verdict for the last few (A, B) ([`memo::last`]).
 fn check_stabilisable_cached(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<()> {
     thread_local! {
-        static LAST: memo::Slot<Result<()>> = const { std::cell::RefCell::new(None) };
+        static LAST: memo::Slot<Result<()>> = const { std::cell::RefCell::new(Vec::new()) };
     }
     memo::last(&LAST, &[a, b], || check_stabilisable(a, b))
 }
