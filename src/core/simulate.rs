@@ -89,7 +89,9 @@ impl Discrete {
     /// has decayed by some 270 orders of magnitude.
     ///
     /// On x86-64 with AVX2, orders 5 to 9 take the same loop in lanes of four rows
-    /// ([`crate::core::lanes`]), with the same bits.
+    /// ([`crate::core::lanes`]); the wasm build takes orders 2 to 10 in pairs of rows
+    /// ([`crate::core::lanes::pairs`], simd128) and any other in the generic loop. Every way gives the
+    /// same bits.
     pub fn run(&self, zr: &[f64]) -> Trace {
         if let Some((trace, _)) = crate::core::lanes::run(self, None, zr, 0) {
             return trace;
@@ -102,7 +104,7 @@ impl Discrete {
         self.run_scalar(zr)
     }
 
-    /// [`Discrete::run`] without the lanes.
+    /// [`Discrete::run`] without the lanes: in the wasm build, the generic loop only.
     pub(crate) fn run_scalar(&self, zr: &[f64]) -> Trace {
         // The wasm reaches this only for what the pairs decline: orders the fixed loops do not take.
         #[cfg(target_arch = "wasm32")]

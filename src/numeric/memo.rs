@@ -87,7 +87,7 @@ mod tests {
         let d = DMatrix::from_row_slice(1, 4, &[1.0, 2.0, 3.0, 4.0]);
         let _ = sum(&d);
         assert_eq!(calls.get(), 4);
-        // Two arguments taken in turn are both kept (b and c are still there).
+        // Three arguments taken in turn are all kept (a, b and c are still there).
         for _ in 0..3 {
             assert_eq!(sum(&a), 10.0);
             assert_eq!(sum(&b), 8.0);

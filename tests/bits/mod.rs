@@ -13,8 +13,10 @@
 #![allow(dead_code)] // each test file uses its own subset
 
 use serde_json::{json, Value};
+use sprung::core::comfort::WkFilter;
 use sprung::core::road;
 use sprung::core::scenario::{Noise, RoadClass, RoadKind};
+use sprung::core::simulate::Discrete;
 use sprung::{Analysis, Output, Scenario, Suspension};
 
 /// The fixture's cases: a name, what it is, and the values.
@@ -55,6 +57,58 @@ pub fn cases() -> Vec<(&'static str, &'static str, Vec<f64>)> {
             ]
         })
         .collect();
+    // Made-up loops of the orders no preset has (2, 3, 4 and 10), whose wasm loop is the pairs' only
+    // here, over a road that ends flat; one output coefficient in seven is −0.0.
+    let made_up = |n: usize| {
+        let seed = n as f64;
+        Discrete {
+            n,
+            phi: (0..n * n)
+                .map(|k| 0.4 / n as f64 * libm::sin(seed + 1.3 * k as f64))
+                .collect(),
+            gamma: (0..n).map(|i| libm::cos(seed + i as f64)).collect(),
+            c: (0..5 * n)
+                .map(|k| match k % 7 {
+                    3 => -0.0,
+                    _ => libm::sin(2.0 * seed + 0.7 * k as f64),
+                })
+                .collect(),
+            dt: 1e-3,
+        }
+    };
+    let flat_end: Vec<f64> = (0..100)
+        .map(|k| match k < 40 {
+            true => 0.05 * libm::sin(0.2 * k as f64),
+            false => 0.0,
+        })
+        .collect();
+    let orders: Vec<f64> = [2, 3, 4, 10]
+        .iter()
+        .flat_map(|&n| made_up(n).run(&flat_end).signals.concat())
+        .collect();
+    // A loop that comes to rest (its state halves every step): each output's sum and last sample.
+    let halving = Discrete {
+        n: 3,
+        phi: vec![0.5, 0.0, 0.1, 0.0, 0.5, 0.2, 0.0, 0.0, 1.0],
+        gamma: vec![0.01, -0.02, 1e-3],
+        c: (0..15).map(|k| 1.0 + k as f64).collect(),
+        dt: 1e-3,
+    };
+    let road: Vec<f64> = (0..1200).map(|k| if k < 10 { 1.0 } else { 0.0 }).collect();
+    let rest = halving.run(&road);
+    let at_rest: Vec<f64> = rest
+        .signals
+        .iter()
+        .flat_map(|o| [o.iter().sum::<f64>(), o[o.len() - 1]])
+        .collect();
+    // The Wk filter through its flush's threshold (1e-285), alternating in sign, then through ±0.0
+    // and subnormal inputs.
+    let odd = [0.0, -0.0, 5e-324, -1e-310, 1e-286, -1e-284, 1.0];
+    let tiny: Vec<f64> = (0..2000)
+        .map(|k| libm::pow(10.0, -279.0 - k as f64 / 100.0) * [1.0, -1.0][k % 2])
+        .chain((0..100).map(|k| odd[(k * 5) % odd.len()]))
+        .collect();
+    let wk_tiny = WkFilter::new(1e-3).expect("dt").run(&tiny);
     vec![
         (
             "white_noise",
@@ -90,6 +144,21 @@ pub fn cases() -> Vec<(&'static str, &'static str, Vec<f64>)> {
             "comfort",
             "paper case: aw, crest factor, VDV, dynamic tyre load of passive, PID, LQR",
             comfort,
+        ),
+        (
+            "made_up_orders",
+            "Discrete::run of made-up loops of orders 2, 3, 4 and 10 over a road that ends flat: the five outputs of each",
+            orders,
+        ),
+        (
+            "at_rest",
+            "Discrete::run of an order-3 loop whose state halves each step, 1200 samples: each output's sum and last sample",
+            at_rest,
+        ),
+        (
+            "wk_flush",
+            "WkFilter::run at 1 ms of inputs from 1e-279 to 1e-299 (alternating in sign), then ±0.0 and subnormals",
+            wk_tiny,
         ),
     ]
 }

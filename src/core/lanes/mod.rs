@@ -1,5 +1,6 @@
 //! The simulation, and the moments of its Wk-weighted body acceleration, in one pass, four rows at a
-//! time (native x86-64 with AVX2).
+//! time (native x86-64 with AVX2); and, for the wasm build, the scalar loops in pairs of rows
+//! ([`pairs`]).
 //!
 //! [`Discrete::run`] and [`WkFilter::each`] sum each row term after term, in a fixed order. Here the
 //! rows are held in lanes of four, column by column: term j of four rows is one vector multiply and
@@ -21,9 +22,10 @@
 //! block only where its summary allows a hit; the tyre deflection is kept for the tyre load.
 //!
 //! Only with AVX2 (detected at run time), for the orders that [`Discrete::run`] specialises (5 to 9) and
-//! for the filter of [`crate::core::comfort::wk_state_space`]; anything else, and the wasm build, takes
-//! the scalar loops ([`run`] returns `None`). The wasm build takes them in pairs of rows ([`pairs`]:
-//! simd128's two lanes), with the same bits.
+//! for the filter of [`crate::core::comfort::wk_state_space`]; anything else takes the scalar loops
+//! ([`run`] returns `None`). In the wasm build [`run`] always returns `None`, and [`Discrete::run`]
+//! and [`WkFilter::each`] take [`pairs`] (simd128's two lanes, with the scalar loops' bits) where it
+//! applies, the generic scalar loops elsewhere.
 
 use crate::core::comfort::{Comfort, Moments, WkFilter};
 use crate::core::metrics::StepMetrics;

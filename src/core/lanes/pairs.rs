@@ -414,6 +414,44 @@ mod tests {
         assert_eq!(checked, 4 * (2 * 10_000 + 1));
     }
 
+    /// Two cases the random ones may miss: outputs whose every term is −0.0 (a sum from −0.0 keeps
+    /// the sign, as the scalar loops' do), and a state that halves every step over a flat road,
+    /// which must come exactly to rest.
+    #[test]
+    fn the_pairs_keep_a_negative_zero_and_come_to_rest() {
+        let zeros = Discrete {
+            n: 3,
+            phi: vec![0.5; 9],
+            gamma: vec![0.0; 3],
+            c: vec![-1.0; 15],
+            dt: 1e-3,
+        };
+        let zr = [0.0; 4];
+        check(&zeros, &zr, "all terms -0.0");
+        let t = simulate(&zeros, &zr).expect("the pairs apply");
+        assert!(t
+            .signals
+            .iter()
+            .flatten()
+            .all(|y| y.to_bits() == (-0.0f64).to_bits()));
+        let halving = Discrete {
+            n: 3,
+            phi: vec![0.5, 0.0, 0.1, 0.0, 0.5, 0.2, 0.0, 0.0, 1.0],
+            gamma: vec![0.01, -0.02, 1e-3],
+            c: (0..15).map(|k| 1.0 + k as f64).collect(),
+            dt: 1e-3,
+        };
+        let zr: Vec<f64> = (0..1200).map(|k| if k < 10 { 1.0 } else { 0.0 }).collect();
+        check(&halving, &zr, "halving");
+        let t = simulate(&halving, &zr).expect("the pairs apply");
+        // 0.5^k passes 1e-280 (the rest test's bound) after about 930 steps.
+        assert!(t
+            .signals
+            .iter()
+            .all(|o| o[1000..].iter().all(|y| y.to_bits() == 0)));
+        assert!(t.signals.iter().all(|o| o[900] != 0.0));
+    }
+
     #[test]
     fn the_pairs_decline_what_they_do_not_take() {
         let lqr = discretes(&Scenario::default())[Suspension::Lqr.index()].clone();
@@ -422,6 +460,9 @@ mod tests {
         assert!(simulate(&bad, &[0.0, 1.0]).is_none());
         let mut bad = lqr.clone();
         bad.c.push(0.0);
+        assert!(simulate(&bad, &[0.0, 1.0]).is_none());
+        let mut bad = lqr.clone();
+        bad.gamma.pop();
         assert!(simulate(&bad, &[0.0, 1.0]).is_none());
         let n = MAX_ORDER + 1;
         let big = Discrete {
