@@ -36,7 +36,7 @@ use serde::Serialize;
 
 use crate::core::metrics::{index_before, max_abs};
 use crate::core::scenario::Vehicle;
-use crate::core::simulate::Trace;
+use crate::core::simulate::{Trace, TINY};
 use crate::core::Output;
 use crate::error::{Error, Result};
 use crate::numeric::discretise::discretise;
@@ -314,7 +314,7 @@ impl WkFilter {
                     + self.gamma[i] * v;
                 // A decaying state would otherwise reach subnormal numbers, which cost ~100× per
                 // operation on common CPUs; values this small change no figure.
-                *nx = if value.abs() < 1e-285 { 0.0 } else { value };
+                *nx = if value.abs() < TINY { 0.0 } else { value };
             }
             std::mem::swap(&mut x, &mut next);
             x[m] = u[k + 1];
@@ -347,7 +347,7 @@ pub(crate) fn cascade(
             acc += p[j] * x[j];
         }
         let value = acc + p[M] * x[M] + g * v;
-        if value.abs() < 1e-285 {
+        if value.abs() < TINY {
             0.0
         } else {
             value

@@ -8,7 +8,7 @@
 //! the lanes are a pair of scalars, which the tests run against the scalar loops.
 
 use crate::core::comfort::{CASCADE_C_START, CASCADE_N};
-use crate::core::simulate::{at_rest, flush, Discrete, Trace};
+use crate::core::simulate::{at_rest, flush, Discrete, Trace, TINY};
 
 /// Two f64 lanes. Every operation is lane-wise IEEE arithmetic.
 #[derive(Clone, Copy)]
@@ -251,7 +251,7 @@ pub(crate) fn cascade(
         // closure is a call).
         #[inline(always)]
         fn end(r: F2, input: F2, x_in: F2, g: F2, v: F2) -> F2 {
-            r.add(input.mul(x_in)).add(g.mul(v)).flush_below(1e-285)
+            r.add(input.mul(x_in)).add(g.mul(v)).flush_below(TINY)
         }
         let r0 = end(r0, input[0], s[M], g[0], v);
         let r1 = end(r1, input[1], s[M], g[1], v);
