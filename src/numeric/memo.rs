@@ -37,8 +37,10 @@ pub fn last<V: Clone + 'static>(
     let kept = slot.with(|s| {
         let mut s = s.borrow_mut();
         let i = s.iter().position(|(kk, _)| *kk == k)?;
-        s[..=i].rotate_right(1);
-        Some(s[0].1.clone())
+        let entry = s.remove(i);
+        let v = entry.1.clone();
+        s.insert(0, entry);
+        Some(v)
     });
     if let Some(v) = kept {
         return v;
