@@ -3,7 +3,7 @@
 //! moves; and they replace only what changed.
 
 use sprung::core::scenario::Preset;
-use sprung::present::markup_patch::{apply, patches, worth_patching, Patch, MAX_PATCHES};
+use sprung::present::markup_patch::{apply, patches, plain, worth_patching, Patch};
 use sprung::present::{benchmarks, cost_panel, figures, hardware_figures};
 use sprung::{Analysis, Scenario};
 
@@ -30,7 +30,7 @@ fn check(old: &str, new: &str, depth: usize) -> usize {
     if old == new {
         assert!(p.is_empty());
     }
-    p.iter().map(|p| p.parts().1.len()).sum()
+    p.iter().map(|p| p.parsed().len()).sum()
 }
 
 #[test]
@@ -58,7 +58,7 @@ fn the_patches_turn_each_panel_into_the_next_over_slider_moves() {
         assert!(runs.len() >= 4, "{}: most moves run", preset.key());
         for pair in runs.windows(2) {
             for (old, new) in pair[0].iter().zip(&pair[1]) {
-                for depth in 0..4 {
+                for depth in 0..8 {
                     let n = check(old, new, depth);
                     let _ = n;
                 }
@@ -73,73 +73,184 @@ fn the_patches_turn_each_panel_into_the_next_over_slider_moves() {
 }
 
 #[test]
-fn a_small_move_of_the_lqr_weight_replaces_little() {
+fn a_small_move_of_the_lqr_weight_parses_nothing() {
     // The LQR's first weight 2 % up, then 2 % more (the first move leaves the paper's case, so the
     // paper's values leave the table): the LQR's figures change, the passive suspension's and the
-    // PID's do not, so much less markup is parsed again than the panels hold.
+    // PID's do not, and no panel changes its structure, so the page sets attributes and texts only.
     let base = Scenario::default();
     let q0 = base.lqr.q[0];
     let run = |f: f64| Analysis::run(&base.with_number("lqr.q.0", q0 * f).unwrap()).unwrap();
     let (a, b) = (run(1.02), run(1.04));
-    let (mut replaced, mut whole) = (0, 0);
+    let mut changed = 0;
     for (old, new) in panels(&a).iter().zip(&panels(&b)) {
-        replaced += check(old, new, 2);
-        whole += new.len();
+        assert_eq!(check(old, new, 6), 0, "no markup parsed:\n{old}\n{new}");
+        let p = patches(old, new, 6);
+        assert!(worth_patching(&p, new), "{p:?}");
+        changed += usize::from(!p.is_empty());
     }
-    assert!(replaced * 2 < whole, "{replaced} of {whole} bytes replaced");
-    // The table: the LQR's three rows, worth patching.
+    assert!(
+        changed >= 3,
+        "the table, the comfort row and the cost panel change"
+    );
+    // The table: only the LQR's cells change (each holds its suspension in `data-suspension`).
     let (old, new) = (figures::metrics_table(&a), figures::metrics_table(&b));
-    let p = patches(&old, &new, 2);
-    assert_eq!(p.len(), 3, "{p:?}");
-    assert!(worth_patching(&p, &new));
+    let p = patches(&old, &new, 6);
+    assert!(!p.is_empty());
+    for patch in &p {
+        // The path's cell (caption, head, body, then row and cell) in the new markup.
+        let path = patch.path();
+        assert!(path.len() >= 3, "{patch:?}");
+        let row = new
+            .split("<tbody>")
+            .nth(1)
+            .unwrap()
+            .split("<tr")
+            .nth(path[1] + 1)
+            .unwrap();
+        let cell = row.split("<td").nth(path[2]).unwrap();
+        assert!(
+            cell.contains("data-suspension=\"lqr\""),
+            "{patch:?} in {cell}"
+        );
+    }
 }
 
 #[test]
 fn many_patches_or_most_of_the_markup_are_not_worth_it() {
     let row = |i: usize, v: usize| format!("<p data-i=\"{i}\">{v}</p>");
-    let old: String = (0..20).map(|i| row(i, 0)).collect();
-    // One element of twenty: worth it. Most of them: not.
-    let one: String = (0..20).map(|i| row(i, usize::from(i == 7))).collect();
+    let old: String = (0..200).map(|i| row(i, 0)).collect();
+    // One text of two hundred: worth it; all of them, each far down the list: not.
+    let one: String = (0..200).map(|i| row(i, usize::from(i == 7))).collect();
     let p = patches(&old, &one, 2);
-    assert_eq!(p.len(), 1);
+    assert_eq!(p, vec![Patch::Text(vec![7], 0, "1")]);
     assert!(worth_patching(&p, &one));
-    let most: String = (0..20).map(|i| row(i, usize::from(i > 2))).collect();
-    let p = patches(&old, &most, 2);
-    assert!(p.len() > MAX_PATCHES && !worth_patching(&p, &most));
-    // Few patches that parse most of the markup: not worth it either.
-    let big = format!("<div>{}</div><i>x</i>", "y".repeat(100));
-    let bigger = format!("<div>{}</div><i>x</i>", "z".repeat(100));
+    let all: String = (0..200).map(|i| row(i, 1)).collect();
+    let p = patches(&old, &all, 2);
+    assert_eq!(p.len(), 200);
+    assert!(!worth_patching(&p, &all));
+    // Patches that parse most of the markup anyway, in more than one parse: not worth it either.
+    let half = |extra: &str| format!("<div><b>{}</b>{extra}</div>", "y".repeat(100));
+    let big = format!("{}{}", half(""), half(""));
+    let bigger = format!("{}{}", half("<b>z</b>"), half("<b>z</b>"));
     let p = patches(&big, &bigger, 2);
-    assert_eq!(p.len(), 1);
+    assert_eq!(p.len(), 2);
+    assert!(p.iter().all(|p| p.parsed().len() > 100));
     assert!(!worth_patching(&p, &bigger));
     assert!(worth_patching(&[], ""));
 }
 
 #[test]
-fn only_the_changed_elements_are_replaced() {
+fn only_the_changed_attributes_and_texts_are_set() {
     let old = "<div class=\"a\"><span>1</span><span>2</span></div><div class=\"b\">x</div>";
     let new = "<div class=\"a\"><span>1</span><span>3</span></div><div class=\"c\">x</div>";
     assert_eq!(
-        patches(old, new, 2),
+        patches(old, new, 3),
         vec![
-            Patch::Inner(vec![0, 1], "3"),
-            Patch::Outer(vec![1], "<div class=\"c\">x</div>"),
+            Patch::Text(vec![0, 1], 0, "3"),
+            Patch::Attribute(vec![1], "class", "c"),
         ]
     );
+    // Depth 2 replaces the span's content, depth 1 the div's; depth 0 replaces everything.
+    assert_eq!(patches(old, new, 2)[0], Patch::Inner(vec![0, 1], "3"));
     // Depth 1 stops at the first level; depth 0 replaces everything.
     assert_eq!(
         patches(old, new, 1)[0],
         Patch::Inner(vec![0], "<span>1</span><span>3</span>")
     );
     assert_eq!(patches(old, new, 0), vec![Patch::Inner(vec![], new)]);
-    // Text inside an element: its content is replaced.
+    // Text beside an element, and around elements at the top: node k of the element's children.
     assert_eq!(
         patches(
             "<td>1.2<span>x</span></td>",
             "<td>1.3<span>x</span></td>",
             3
         ),
-        vec![Patch::Inner(vec![0], "1.3<span>x</span>")]
+        vec![Patch::Text(vec![0], 0, "1.3")]
+    );
+    assert_eq!(
+        patches("a<b>x</b>c<i>y</i>", "a<b>x</b>d<i>z</i>", 2),
+        vec![Patch::Text(vec![], 2, "d"), Patch::Text(vec![1], 0, "z")]
+    );
+}
+
+#[test]
+fn attribute_values_that_change_are_set() {
+    let cases: [(&str, &str, Vec<Patch<'static>>); 4] = [
+        (
+            "<td class=\"best\" data-value=\"1\">1</td>",
+            "<td class=\"best\" data-value=\"2\">1</td>",
+            vec![Patch::Attribute(vec![0], "data-value", "2")],
+        ),
+        (
+            "<td hidden class=\"a\" data-value=\"1\">1</td>",
+            "<td hidden class=\"b\" data-value=\"1\">2</td>",
+            vec![
+                Patch::Attribute(vec![0], "class", "b"),
+                Patch::Text(vec![0], 0, "2"),
+            ],
+        ),
+        (
+            "<span title=\"a > b\" class=\"\">x</span>",
+            "<span title=\"a < b\" class=\"c d\">x</span>",
+            vec![
+                Patch::Attribute(vec![0], "title", "a < b"),
+                Patch::Attribute(vec![0], "class", "c d"),
+            ],
+        ),
+        (
+            "<svg><rect class=\"bar\" width=\"75.83\" height=\"10\"/></svg>",
+            "<svg><rect class=\"bar\" width=\"74.28\" height=\"10\"/></svg>",
+            vec![Patch::Attribute(vec![0, 0], "width", "74.28")],
+        ),
+    ];
+    for (old, new, want) in cases {
+        let p = patches(old, new, 4);
+        assert_eq!(p, want, "{old} → {new}");
+        assert_eq!(apply(old, &p).as_deref(), Some(new), "{old} → {new}");
+    }
+    // Tags that differ in more than values (an attribute added, removed, renamed or moved, another
+    // tag), or whose new value holds a character reference or whose quotes the page cannot follow:
+    // the element is replaced whole.
+    for (old, new) in [
+        ("<td a=\"1\">x</td>", "<td a=\"1\" b=\"2\">x</td>"),
+        ("<td a=\"1\" b=\"2\">x</td>", "<td b=\"2\">x</td>"),
+        ("<td a=\"1\" b=\"2\">x</td>", "<td b=\"2\" a=\"1\">x</td>"),
+        ("<td a=\"1\">x</td>", "<td b=\"2\">x</td>"),
+        ("<td>x</td>", "<td hidden>x</td>"),
+        ("<td a=\"1\">x</td>", "<th a=\"1\">x</th>"),
+        ("<td a=\"1\">x</td>", "<td a=\"&quot;\">x</td>"),
+        ("<td a='1' b=\"1\">x</td>", "<td a='1' b=\"2\">x</td>"),
+        (
+            "<td a=\"1\" c='\"' b=\"1\">x</td>",
+            "<td a=\"1\" c='\"' b=\"2\">x</td>",
+        ),
+        ("<rect a=\"1\"/>", "<rect a=\"2\" />"),
+        ("<td a =\"1\">x</td>", "<td a =\"2\">x</td>"),
+    ] {
+        assert_eq!(
+            patches(old, new, 4),
+            vec![Patch::Outer(vec![0], new)],
+            "{old} → {new}"
+        );
+        assert_eq!(apply(old, &patches(old, new, 4)).as_deref(), Some(new));
+    }
+}
+
+#[test]
+fn a_text_with_a_character_reference_is_parsed() {
+    assert!(plain("1.2 m/s² <x> \"y\""));
+    for reference in ["&nbsp;", "a &amp; b", "&#39;", "&"] {
+        assert!(!plain(reference), "{reference}");
+    }
+    // The page could not set it as text: its element's content is replaced.
+    assert_eq!(
+        patches("<p><b>1</b>a</p>", "<p><b>1</b>&lt;</p>", 3),
+        vec![Patch::Inner(vec![0], "<b>1</b>&lt;")]
+    );
+    // The same text with a reference on both sides is kept.
+    assert_eq!(
+        patches("<p>&lt;<b>1</b></p>", "<p>&lt;<b>2</b></p>", 3),
+        vec![Patch::Text(vec![0, 0], 0, "2")]
     );
 }
 
@@ -153,26 +264,25 @@ fn void_and_self_closing_elements_and_nesting_scan() {
     assert_eq!(
         p,
         vec![
-            Patch::Outer(vec![1, 1], "<rect width=\"3\"/>"),
-            Patch::Inner(vec![2, 0], "y"),
+            Patch::Attribute(vec![1, 1], "width", "3"),
+            Patch::Text(vec![2, 0], 0, "y"),
         ]
     );
     assert_eq!(apply(old, &p).as_deref(), Some(new));
     // A `>` or `<` inside a quoted attribute value is not the end of the tag.
     let old = "<div><span title=\"a>b\" data-x='<'>1</span></div>";
     let new = "<div><span title=\"a>b\" data-x='<'>2</span></div>";
-    assert_eq!(patches(old, new, 3), vec![Patch::Inner(vec![0, 0], "2")]);
+    assert_eq!(patches(old, new, 3), vec![Patch::Text(vec![0, 0], 0, "2")]);
 }
 
 #[test]
 fn markup_that_does_not_scan_is_replaced_whole() {
     for (old, new) in [
-        ("text<b>x</b>", "text<b>y</b>"),
-        ("<b>x</b>tail", "<b>y</b>tail"),
         ("<b>x", "<b>y"),
         ("<b>x</b></i>", "<b>y</b></i>"),
         ("<!-- c --><b>x</b>", "<!-- c --><b>y</b>"),
         ("<b>x</b>", "<b>x</b><b>y</b>"),
+        ("<b>x</b>tail", "<b>x</b><i>tail</i>"),
         ("<b x=\"1\">x", "<b x=\"1\">y"),
         ("<1>x</1>", "<1>y</1>"),
     ] {
@@ -183,6 +293,7 @@ fn markup_that_does_not_scan_is_replaced_whole() {
         );
         assert_eq!(apply(old, &patches(old, new, 3)).as_deref(), Some(new));
     }
-    // A path that leads nowhere.
+    // A path that leads nowhere, or a text patch to an element.
     assert_eq!(apply("<b>x</b>", &[Patch::Outer(vec![3], "<i></i>")]), None);
+    assert_eq!(apply("<b>x</b>", &[Patch::Text(vec![], 0, "y")]), None);
 }

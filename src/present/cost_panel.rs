@@ -95,7 +95,7 @@ pub fn gap_text(bars: &[Bar]) -> String {
     format!(
         "The bound is the least cost any controller can reach when it measures the whole car and the road \
          filter's state; {}. A gap is what better measurements or a better structure could still win — \
-         \"LQR beats PID\" depends on the tuning.",
+         “LQR beats PID” depends on the tuning.",
         parts.join(", ")
     )
 }

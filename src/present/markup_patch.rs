@@ -1,31 +1,50 @@
-//! The few replacements that turn the markup an element shows into new markup, so that the page
-//! parses only the parts of a figures panel that changed: moving the LQR's weight changes the LQR's
-//! rows of the table, not the passive suspension's or the PID's.
+//! The few changes that turn the markup an element shows into new markup, so that the page parses
+//! only what it must of a figures panel: moving the LQR's weight changes the LQR's figures and a few
+//! attributes of the table, not the passive suspension's or the PID's, and not the table's structure.
 //!
-//! Markup is compared as trees of elements, to a depth: two lists of sibling elements of the same
-//! length are compared element by element; an element that is the same is kept, one whose opening tag
-//! is the same is compared inside, and any other is replaced whole. Where the lists differ in length,
-//! or hold text between elements, or do not scan, the content of the element at that level (the
-//! container's at the top) is replaced.
+//! Markup is compared as trees of nodes (elements and text), to a depth: two lists of sibling nodes of
+//! the same length and kinds are compared node by node. A text that differs is set as text; an element
+//! that is the same is kept; one whose opening tag is the same, or differs only in the values of its
+//! attributes, has those attributes set and is compared inside; any other (an attribute added or
+//! removed, say) is replaced whole. Where the lists differ in length or kinds, or do not scan, or a
+//! text that differs holds a character reference, the content of the element at that level (the
+//! container's at the top) is replaced. Setting an attribute or a text costs the page a few
+//! microseconds, a parse about fifty ([`worth_patching`]).
 //!
 //! [`apply`] is what the page does with the patches, on markup instead of nodes; the tests check that
 //! it turns the old markup into the new exactly.
 
-/// One replacement, at a path of element indices from the container (among element children only).
+/// One change, at a path of element indices from the container (among element children only).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Patch<'a> {
     /// Replace the inner markup of the element at the path (the container itself if it is empty).
     Inner(Vec<usize>, &'a str),
     /// Replace the element at the path (never empty) with this markup.
     Outer(Vec<usize>, &'a str),
+    /// Set the attribute named so of the element at the path (never empty) to this value, which is
+    /// [`plain`] (the markup's, without its quotes).
+    Attribute(Vec<usize>, &'a str, &'a str),
+    /// Set child node `k` (elements and texts counted) of the element at the path, a text, to this
+    /// text, which is [`plain`].
+    Text(Vec<usize>, usize, &'a str),
 }
 
 impl<'a> Patch<'a> {
-    /// The path, the new markup, and whether it replaces the element itself (`Outer`).
-    pub fn parts(&self) -> (&[usize], &'a str, bool) {
+    /// The path of the element the patch changes.
+    pub fn path(&self) -> &[usize] {
         match self {
-            Patch::Inner(path, html) => (path, html, false),
-            Patch::Outer(path, html) => (path, html, true),
+            Patch::Inner(path, _)
+            | Patch::Outer(path, _)
+            | Patch::Attribute(path, _, _)
+            | Patch::Text(path, _, _) => path,
+        }
+    }
+
+    /// The markup the page parses for the patch (none for an attribute or a text).
+    pub fn parsed(&self) -> &'a str {
+        match self {
+            Patch::Inner(_, html) | Patch::Outer(_, html) => html,
+            Patch::Attribute(..) | Patch::Text(..) => "",
         }
     }
 }
@@ -48,18 +67,23 @@ struct Element<'a> {
 /// The end of the tag that starts at `from` (just past its `>`), and whether it closes itself
 /// (`<br>`, `<rect … />`).
 fn tag_end(s: &str, from: usize) -> Option<(usize, bool)> {
-    // The first `>` outside a quoted attribute value.
+    // The first `>` outside a quoted attribute value, by bytes: the three characters sought are ASCII,
+    // and no other character's UTF-8 holds their bytes.
+    let bytes = s.as_bytes();
     let mut quote = None;
-    let close = s[from..].find(|c: char| {
-        match (quote, c) {
-            (None, '"' | '\'') => quote = Some(c),
-            (Some(q), _) if c == q => quote = None,
-            (None, '>') => return true,
-            _ => {}
+    let mut k = from;
+    let close = loop {
+        let b = *bytes.get(k)?;
+        match quote {
+            Some(q) if b == q => quote = None,
+            Some(_) => {}
+            None if b == b'"' || b == b'\'' => quote = Some(b),
+            None if b == b'>' => break k,
+            None => {}
         }
-        false
-    })?;
-    let end = from + close + 1;
+        k += 1;
+    };
+    let end = close + 1;
     let tag = &s[from + 1..end - 1];
     let name_len = tag
         .find(|c: char| c.is_ascii_whitespace() || c == '/')
@@ -73,13 +97,26 @@ fn tag_end(s: &str, from: usize) -> Option<(usize, bool)> {
     Some((end, tag.ends_with('/') || VOID.contains(&name)))
 }
 
-/// The sibling elements `s` consists of; `None` if there is text between them (or around them) or the
-/// markup does not scan.
-fn elements(s: &str) -> Option<Vec<Element<'_>>> {
+/// One node of a list of siblings: an element, or the text between two elements (never empty).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Node<'a> {
+    Element(Element<'a>),
+    Text(&'a str),
+}
+
+/// The sibling nodes `s` consists of; `None` if the markup does not scan.
+fn nodes(s: &str) -> Option<Vec<Node<'_>>> {
     let mut out = Vec::new();
     let mut i = 0;
     while i < s.len() {
-        if !s[i..].starts_with('<') || s[i..].starts_with("</") {
+        let at = &s.as_bytes()[i..];
+        if at[0] != b'<' {
+            let end = s[i..].find('<').map_or(s.len(), |k| i + k);
+            out.push(Node::Text(&s[i..end]));
+            i = end;
+            continue;
+        }
+        if at.starts_with(b"</") {
             return None;
         }
         let (open_end, closed) = tag_end(s, i)?;
@@ -91,7 +128,7 @@ fn elements(s: &str) -> Option<Vec<Element<'_>>> {
         } else {
             loop {
                 let p = k + s[k..].find('<')?;
-                if s[p..].starts_with("</") {
+                if s.as_bytes()[p..].starts_with(b"</") {
                     let q = p + s[p..].find('>')? + 1;
                     depth -= 1;
                     if depth == 0 {
@@ -105,26 +142,95 @@ fn elements(s: &str) -> Option<Vec<Element<'_>>> {
                 }
             }
         };
-        out.push(Element {
+        out.push(Node::Element(Element {
             open: &s[i..open_end],
             inner: &s[open_end..close.0],
             whole: &s[i..close.1],
-        });
+        }));
         i = close.1;
     }
     Some(out)
 }
 
+/// The `i`-th element among `s`'s sibling nodes.
+fn element_at(s: &str, i: usize) -> Option<Element<'_>> {
+    nodes(s)?
+        .into_iter()
+        .filter_map(|n| match n {
+            Node::Element(e) => Some(e),
+            Node::Text(_) => None,
+        })
+        .nth(i)
+}
+
+/// The attribute values that differ between opening tags `old` and `new` (the new ones), if the
+/// tags differ in nothing else: split at their double quotes, the pieces outside the quotes (the
+/// tag's and the attributes' names) are the same, and hold no single quote. `None` too if a value
+/// that differs is not [`plain`], or no ` name=` comes before it.
+fn attribute_changes<'a>(old: &str, new: &'a str) -> Option<Vec<(&'a str, &'a str)>> {
+    let (mut a, mut b) = (Some(old), Some(new));
+    let mut changes = Vec::new();
+    // The last piece outside the quotes: ` name=` before a value.
+    let mut before = "";
+    let mut outside = true;
+    loop {
+        match (piece(&mut a), piece(&mut b)) {
+            // Pieces outside and inside the quotes alternate, so an odd count closes every quote.
+            (None, None) => return (!outside).then_some(changes),
+            (Some(x), Some(y)) if outside => {
+                if x != y || x.contains('\'') {
+                    return None;
+                }
+                before = y;
+            }
+            (Some(x), Some(y)) => {
+                if x != y {
+                    // The name: the bytes after the last space, before the `=` that ends the piece.
+                    let bytes = before.as_bytes();
+                    let end = before.len().checked_sub(1).filter(|&e| bytes[e] == b'=')?;
+                    let space = bytes[..end].iter().rposition(|&c| c == b' ')?;
+                    // (A piece that is no name makes the page's `setAttribute` fail, and the page
+                    // then sets the whole panel.)
+                    if space + 1 == end || !plain(y) {
+                        return None;
+                    }
+                    changes.push((&before[space + 1..end], y));
+                }
+            }
+            _ => return None,
+        }
+        outside = !outside;
+    }
+}
+
+/// The next piece of `rest` up to a double quote (all of it if none), taken from it.
+fn piece<'a>(rest: &mut Option<&'a str>) -> Option<&'a str> {
+    let s = rest.take()?;
+    Some(match s.split_once('"') {
+        Some((p, r)) => {
+            *rest = Some(r);
+            p
+        }
+        None => s,
+    })
+}
+
+/// Whether text or an attribute value reads in the page as the markup holds it: it has no character
+/// reference (`&`), the one thing the HTML parser would change.
+pub fn plain(raw: &str) -> bool {
+    !raw.contains('&')
+}
+
 /// The patches that turn `old` (what the container holds) into `new`, comparing `depth` levels of
 /// elements (0: replace the container's content whenever it differs).
-pub fn patches<'a>(old: &str, new: &'a str, depth: usize) -> Vec<Patch<'a>> {
+pub fn patches<'a>(old: &'a str, new: &'a str, depth: usize) -> Vec<Patch<'a>> {
     let mut out = Vec::new();
     diff(old, new, depth, &mut Vec::new(), &mut out);
     out
 }
 
 fn diff<'a>(
-    old: &str,
+    old: &'a str,
     new: &'a str,
     depth: usize,
     path: &mut Vec<usize>,
@@ -133,57 +239,130 @@ fn diff<'a>(
     if old == new {
         return;
     }
-    let lists = (depth > 0)
-        .then(|| elements(old).zip(elements(new)))
-        .flatten()
-        .filter(|(a, b)| a.len() == b.len());
-    let Some((a, b)) = lists else {
-        out.push(Patch::Inner(path.clone(), new));
-        return;
+    // Two lists of the same kinds of node, each text that differs plain: else (found on the way, so
+    // what was pushed for this level is taken back) the content is replaced.
+    let start = out.len();
+    let same = match (depth > 0).then(|| nodes(old).zip(nodes(new))).flatten() {
+        Some((a, b)) if a.len() == b.len() => {
+            let mut element = 0;
+            a.iter().zip(&b).enumerate().all(|(k, pair)| match pair {
+                (Node::Text(x), Node::Text(y)) => {
+                    if x != y {
+                        out.push(Patch::Text(here(path), k, y));
+                    }
+                    x == y || plain(y)
+                }
+                (Node::Element(x), Node::Element(y)) => {
+                    if x.whole != y.whole {
+                        path.push(element);
+                        diff_element(x, y, depth, path, out);
+                        path.pop();
+                    }
+                    element += 1;
+                    true
+                }
+                _ => false,
+            })
+        }
+        _ => false,
     };
-    for (i, (a, b)) in a.iter().zip(&b).enumerate() {
-        if a.whole == b.whole {
-            continue;
-        }
-        path.push(i);
-        if a.open == b.open && a.whole != a.open {
-            diff(a.inner, b.inner, depth - 1, path, out);
-        } else {
-            out.push(Patch::Outer(path.clone(), b.whole));
-        }
-        path.pop();
+    if !same {
+        out.truncate(start);
+        out.push(Patch::Inner(here(path), new));
     }
 }
 
-/// Whether applying `patches` (to reach `new`) is likely cheaper than replacing the whole content:
-/// each patch is a few calls into the browser to find its element, then a parse, so many patches, or
-/// patches that parse most of the markup anyway, lose to one parse of it all.
-pub fn worth_patching(patches: &[Patch<'_>], new: &str) -> bool {
-    let replaced: usize = patches.iter().map(|p| p.parts().1.len()).sum();
-    patches.len() <= MAX_PATCHES && replaced * 2 <= new.len()
+/// A patch's own copy of the path (one function for the four kinds: the page's wasm is smaller so).
+#[inline(never)]
+fn here(path: &[usize]) -> Vec<usize> {
+    path.to_vec()
 }
 
-/// The most patches [`worth_patching`] takes.
-pub const MAX_PATCHES: usize = 12;
+/// The patches that turn element `x` into `y` (at `path`, which ends with the element's index).
+fn diff_element<'a>(
+    x: &Element<'a>,
+    y: &Element<'a>,
+    depth: usize,
+    path: &mut Vec<usize>,
+    out: &mut Vec<Patch<'a>>,
+) {
+    let changes = if x.open == y.open {
+        Some(Vec::new())
+    } else {
+        attribute_changes(x.open, y.open)
+    };
+    match changes {
+        // An element that closes itself has nothing inside; any other is compared inside.
+        Some(changes) if x.whole != x.open || x.inner == y.inner => {
+            for (name, value) in changes {
+                out.push(Patch::Attribute(here(path), name, value));
+            }
+            diff(x.inner, y.inner, depth - 1, path, out);
+        }
+        _ => out.push(Patch::Outer(here(path), y.whole)),
+    }
+}
 
-/// `patches` applied to markup: what the container holds after them. `None` if a path leads nowhere.
+/// What a patch costs the page, in twelfths of a microsecond: a parse about 50 µs and 1 µs per twelve
+/// bytes, an attribute 4 µs, a text 1 µs, each step to the element a third (headless Chromium; the
+/// parse is most of a panel's time).
+fn cost(p: &Patch<'_>) -> usize {
+    let walk: usize = p.path().iter().map(|i| 4 * (i + 1)).sum();
+    walk + match p {
+        Patch::Inner(_, html) | Patch::Outer(_, html) => parse_cost(html),
+        Patch::Attribute(..) => 48,
+        Patch::Text(..) => 12,
+    }
+}
+
+fn parse_cost(html: &str) -> usize {
+    600 + html.len()
+}
+
+/// Whether applying `patches` (to reach `new`) is likely cheaper than replacing the whole content
+/// (one parse of `new`): many patches, or patches that parse most of the markup anyway, lose to it.
+pub fn worth_patching(patches: &[Patch<'_>], new: &str) -> bool {
+    patches.iter().map(cost).sum::<usize>() < parse_cost(new)
+}
+
+/// `patches` applied to markup: what the container holds after them. `None` if a path leads nowhere
+/// (or a text patch to a node that is not a text).
 pub fn apply(old: &str, patches: &[Patch<'_>]) -> Option<String> {
     let mut html = old.to_string();
     for p in patches {
-        let (path, new, outer) = p.parts();
-        // The byte range of the content (or the element) at the path.
+        // The byte range of the element's content at the path (the container's if it is empty),
+        // and of its opening tag and whole markup.
         let (mut from, mut to) = (0, html.len());
-        for (level, &i) in path.iter().enumerate() {
-            let e = *elements(&html[from..to])?.get(i)?;
-            let start = from + (e.whole.as_ptr() as usize - html[from..].as_ptr() as usize);
-            if outer && level + 1 == path.len() {
-                (from, to) = (start, start + e.whole.len());
-            } else {
-                let inner = start + e.open.len();
-                (from, to) = (inner, inner + e.inner.len());
-            }
+        let mut element = None;
+        for &i in p.path() {
+            let e = element_at(&html[from..to], i)?;
+            let start = e.whole.as_ptr() as usize - html.as_ptr() as usize;
+            element = Some((start, e.open.len(), e.whole.len()));
+            from = start + e.open.len();
+            to = from + e.inner.len();
         }
-        html.replace_range(from..to, new);
+        match (p, element) {
+            (Patch::Inner(_, new), _) => html.replace_range(from..to, new),
+            (Patch::Outer(_, new), Some((start, _, len))) => {
+                html.replace_range(start..start + len, new)
+            }
+            (Patch::Attribute(_, name, value), Some((start, open, _))) => {
+                // The value after ` name="` in the opening tag.
+                let tag = &html[start..start + open];
+                let from = start + tag.find(&format!(" {name}=\""))? + name.len() + 3;
+                let to = from + html[from..].find('"')?;
+                html.replace_range(from..to, value);
+            }
+            (Patch::Text(_, k, text), _) => {
+                let node = *nodes(&html[from..to])?.get(*k)?;
+                let Node::Text(t) = node else {
+                    return None;
+                };
+                let start = t.as_ptr() as usize - html.as_ptr() as usize;
+                html.replace_range(start..start + t.len(), text);
+            }
+            _ => return None,
+        }
     }
     Some(html)
 }

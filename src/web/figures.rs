@@ -6,7 +6,7 @@
 
 use std::cell::RefCell;
 
-use web_sys::Element;
+use web_sys::{Element, Node};
 
 use super::dom::query;
 use crate::core::analysis::Analysis;
@@ -51,9 +51,9 @@ thread_local! {
 /// How many figures elements [`render`] fills.
 const PANELS: usize = 7;
 
-/// How many levels of elements [`set_html`] compares: a panel's blocks and their children (the table's
-/// rows, a row of figures' spans).
-const DEPTH: usize = 2;
+/// How many levels of elements [`set_html`] compares: a panel's blocks, their rows and cells (the
+/// table's, a row of figures' spans) and what these hold, down to the texts.
+const DEPTH: usize = 6;
 
 /// Sets `e`'s content to `html`: nothing if it holds that markup already (its key is kept in the
 /// element's `data-html-key`), else only the elements that changed since this function last set it
@@ -83,20 +83,24 @@ fn set_html(e: &Element, slot: usize, html: &str) {
     let _ = e.set_attribute("data-html-key", &key);
 }
 
-/// Applies `patches` under `e`; false if a path leads nowhere (the caller then sets everything).
+/// Applies `patches` under `e`; false if a path leads nowhere or a text patch finds no text (the
+/// caller then sets everything).
 fn patch(e: &Element, patches: &[Patch<'_>]) -> bool {
-    for p in patches {
-        let (path, html, outer) = p.parts();
-        let Some(target) = element_at(e, path) else {
+    patches.iter().all(|p| {
+        let Some(target) = element_at(e, p.path()) else {
             return false;
         };
-        if outer {
-            target.set_outer_html(html);
-        } else {
-            target.set_inner_html(html);
+        match p {
+            Patch::Inner(_, html) => target.set_inner_html(html),
+            Patch::Outer(_, html) => target.set_outer_html(html),
+            Patch::Attribute(_, name, value) => return target.set_attribute(name, value).is_ok(),
+            Patch::Text(_, k, text) => match target.child_nodes().item(*k as u32) {
+                Some(n) if n.node_type() == Node::TEXT_NODE => n.set_node_value(Some(text)),
+                _ => return false,
+            },
         }
-    }
-    true
+        true
+    })
 }
 
 /// The element at `path` (element-child indices) under `e`.

@@ -234,18 +234,18 @@ for (const [w, h] of [[1280, 800], [1024, 768]]) {
   same('figures table restored from localStorage', await table(A.page), table2);
   same('controls restored from localStorage', await controls(A.page), controls2);
 
-  // A small move of the LQR's weight changes the LQR's rows only, so the figures are patched in place
-  // (markup_patch): a passive cell stays the same node, the LQR's cell is a new one, and every panel
-  // then reads as a freshly parsed page does.
+  // A small move of the LQR's weight changes the LQR's figures only, so the figures are patched in
+  // place (markup_patch): the passive cell and the LQR's cell stay the same nodes, the LQR's has new
+  // text and `data-value`, and every panel then reads as a freshly parsed page does.
   const cell = (sus) => `#metrics td[data-suspension=${sus}][data-output=travel][data-metric=peak]`;
-  await A.page.evaluate(([p, l]) => { window.__cells = [document.querySelector(p), document.querySelector(l)]; }, [cell('passive'), cell('lqr')]);
+  await A.page.evaluate(([p, l]) => { window.__cells = [document.querySelector(p), document.querySelector(l)]; window.__lqrCell = window.__cells[1].outerHTML; }, [cell('passive'), cell('lqr')]);
   const q0 = Number(await A.page.evaluate(() => document.querySelector('input[name="lqr.q.0"][data-role=slider]').value));
   const hash0 = await A.page.evaluate(() => location.hash);
   n0 = await updates(A.page);
   await set(A.page, 'lqr.q.0', q0 + 0.01);
   await settle(A.page, n0);
-  const kept = await A.page.evaluate(([p, l]) => [document.querySelector(p) === window.__cells[0], document.querySelector(l) === window.__cells[1]], [cell('passive'), cell('lqr')]);
-  if (!kept[0] || kept[1]) fail(`share: a small move of lqr.q.0 did not patch the table (passive cell kept: ${kept[0]}, LQR cell kept: ${kept[1]})`);
+  const kept = await A.page.evaluate(([p, l]) => [document.querySelector(p) === window.__cells[0], document.querySelector(l) === window.__cells[1], window.__cells[1].outerHTML !== window.__lqrCell], [cell('passive'), cell('lqr')]);
+  if (!kept[0] || !kept[1] || !kept[2]) fail(`share: a small move of lqr.q.0 did not patch the table in place (passive cell kept: ${kept[0]}, LQR cell kept: ${kept[1]}, LQR cell changed: ${kept[2]})`);
   const patched = await table(A.page);
   if (patched === table2) fail('share: the small move of lqr.q.0 did not change the figures');
   await A.page.waitForFunction((h) => location.hash !== h, hash0, { timeout: 10000 });

@@ -84,9 +84,12 @@ pub fn draw_lines<DB: DrawingBackend>(
         .map(|s| runs(&s.points, sx, sy))
         .collect();
     let all = || lines.iter().flatten().flatten();
-    let xr = pad(hull(all().map(|p| p.0)), 0.0);
+    let xr = pad(hull(all().map(|p| p.0)).0, 0.0);
     let hline = chart.hline.map(|h| sy.forward(h)).filter(|v| v.is_finite());
-    let yr = pad(join(hull(all().map(|p| p.1)), hline.map(|h| (h, h))), 0.05);
+    let yr = pad(
+        join(hull(all().map(|p| p.1)).0, hline.map(|h| (h, h))),
+        0.05,
+    );
     let x_axis = TickAxis::new(sx, xr, chart.x_label.clone());
     let y_axis = TickAxis::new(sy, yr, chart.y_label.clone());
     let Some((plot, layout)) = frame(area, &chart.title, &x_axis, &y_axis, None, style)? else {

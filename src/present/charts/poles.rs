@@ -107,11 +107,11 @@ pub fn draw_pole_zero_with<DB: DrawingBackend>(
                 .map(|(re, im)| (sc.forward(re), sc.forward(im.abs())))
                 .collect();
             let (ulo, uhi) =
-                join(hull(pts.iter().map(|p| p.0)), Some((0.0, 0.0))).unwrap_or((0.0, 0.0));
+                join(hull(pts.iter().map(|p| p.0)).0, Some((0.0, 0.0))).unwrap_or((0.0, 0.0));
             let span = uhi - ulo;
             let padx = (0.06 * span).max(0.3);
             let xr = (ulo - padx, (uhi + padx).max(0.2 * span).max(0.5));
-            let vmax = hull(pts.iter().map(|p| p.1)).map_or(0.0, |h| h.1);
+            let vmax = hull(pts.iter().map(|p| p.1)).0.map_or(0.0, |h| h.1);
             let ymax = (vmax * 1.08).max(vmax + 0.3).max(1.0);
             (sc, xr, (-ymax, ymax))
         }

@@ -9,7 +9,7 @@ use super::decimate::decimate;
 use super::error::ChartError;
 use super::frame::{clear, frame_kept, polyline, vline};
 use super::legend::{legend, LegendEntry, Swatch};
-use super::range::{hull, join, pad};
+use super::range::{self, hull, join, pad};
 use super::style::{colour, Style, ROAD_COLOUR};
 use crate::core::analysis::Analysis;
 use crate::core::poles::Stability;
@@ -101,24 +101,28 @@ pub fn draw_time<DB: DrawingBackend>(
         .map(|s| {
             let y = s.trace.get(o);
             let y = &y[..y.len().min(t.len())];
-            let nonfinite = y.iter().any(|v| !v.is_finite());
+            let (hull, nonfinite) = range::hull(y.iter().copied());
             TimeLine {
                 which: s.which,
                 y,
-                hull: hull(y.iter().copied()),
+                hull,
                 nonfinite,
                 diverges: nonfinite || s.pole_zero.stability == Stability::Unstable,
             }
         })
         .collect();
-    let road_hull = hull(road.iter().copied());
+    let road_hull = hull(road.iter().copied()).0;
     let (range, fits) = time_range(&lines, road_hull.filter(|_| road_shared));
     let y_axis = TickAxis::new(
         Scale::Linear,
         pad(range, 0.05),
         format!("{} ({})", o.label(), o.unit()),
     );
-    let x_axis = TickAxis::new(Scale::Linear, pad(hull(t.iter().copied()), 0.0), "Time (s)");
+    let x_axis = TickAxis::new(
+        Scale::Linear,
+        pad(hull(t.iter().copied()).0, 0.0),
+        "Time (s)",
+    );
     let y2_axis =
         (!road_shared).then(|| TickAxis::new(Scale::Linear, pad(road_hull, 0.05), "Road zr (m)"));
 

@@ -91,7 +91,7 @@ pub fn colour_map(t: f64) -> RGBColor {
 
 /// The range of the colour values (finite ones), widened when degenerate.
 pub fn value_range(points: &[ScatterPoint]) -> (f64, f64) {
-    let (lo, hi) = hull(points.iter().map(|p| p.value)).unwrap_or((0.0, 1.0));
+    let (lo, hi) = hull(points.iter().map(|p| p.value)).0.unwrap_or((0.0, 1.0));
     if hi > lo {
         (lo, hi)
     } else {
@@ -103,7 +103,9 @@ pub fn value_range(points: &[ScatterPoint]) -> (f64, f64) {
 }
 
 fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = hull(values.filter(|v| *v > 0.0).map(f64::log10)).unwrap_or((-1.0, 0.0));
+    let (lo, hi) = hull(values.filter(|v| *v > 0.0).map(f64::log10))
+        .0
+        .unwrap_or((-1.0, 0.0));
     let span = (hi - lo).max(0.2);
     let mid = 0.5 * (lo + hi);
     pad(Some((mid - 0.5 * span, mid + 0.5 * span)), 0.04)
