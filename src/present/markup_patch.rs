@@ -304,13 +304,13 @@ fn diff_element<'a>(
 }
 
 /// What a patch costs the page, in twelfths of a microsecond: a parse about 50 µs and 1 µs per twelve
-/// bytes, an attribute 4 µs, a text 1 µs, each step to the element a third (headless Chromium; the
-/// parse is most of a panel's time).
+/// bytes, an attribute 2 µs, a text 1 µs, each step to the element a sixth (headless Chromium, from
+/// the page's wasm and in a script: a parse is most of a panel's time).
 fn cost(p: &Patch<'_>) -> usize {
-    let walk: usize = p.path().iter().map(|i| 4 * (i + 1)).sum();
+    let walk: usize = p.path().iter().map(|i| 2 * (i + 1)).sum();
     walk + match p {
         Patch::Inner(_, html) | Patch::Outer(_, html) => parse_cost(html),
-        Patch::Attribute(..) => 48,
+        Patch::Attribute(..) => 24,
         Patch::Text(..) => 12,
     }
 }
