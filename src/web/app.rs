@@ -125,6 +125,10 @@ pub fn mount_with(
 
     let listeners = events::listen(&state, &frame, root, options)?;
     run_update(&state);
+    // The first frame after it reads the layout again (the figures and the status, filled now, may
+    // have moved the charts) and redraws a chart whose size changed, so that the first slider move
+    // does not.
+    request_frame(&state, &frame);
     warmup::schedule(root.clone(), initial, 0);
     Ok(App {
         state,
