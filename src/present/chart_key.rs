@@ -29,13 +29,22 @@ impl Fingerprint {
         self.word(v.to_bits())
     }
 
-    /// A slice, with its length (so that moving a value between two slices changes the key).
+    /// A slice, with its length (so that moving a value between two slices changes the key). The
+    /// values at even and at odd places go to two running fingerprints, one of them seeded apart,
+    /// joined at the end: two chains of multiplies, not one, so the page keys a trace of thousands
+    /// of samples in about half the time.
     pub fn numbers(&mut self, vs: &[f64]) -> &mut Self {
         self.word(vs.len() as u64);
-        for v in vs {
+        let mut odd = Fingerprint(self.0 ^ 0x9E37_79B9_7F4A_7C15);
+        let mut pairs = vs.chunks_exact(2);
+        for p in &mut pairs {
+            self.word(p[0].to_bits());
+            odd.word(p[1].to_bits());
+        }
+        for v in pairs.remainder() {
             self.word(v.to_bits());
         }
-        self
+        self.word(odd.0)
     }
 
     pub fn text(&mut self, s: &str) -> &mut Self {

@@ -228,8 +228,27 @@ impl DrawingBackend for PageBackend {
         style: &S,
         fill: bool,
     ) -> Result<(), Err> {
-        self.forget();
-        self.inner.draw_circle(center, radius, style, fill)
+        // As plotters-canvas draws a circle, with the pen's style set only when it changes (a pole
+        // map's markers share a few).
+        if style.color().alpha == 0.0 {
+            return Ok(());
+        }
+        if fill {
+            self.fill_style(style.color());
+        } else {
+            self.stroke_style(style);
+        }
+        self.context.begin_path();
+        let (x, y) = (f64::from(center.0), f64::from(center.1));
+        self.context
+            .arc(x, y, f64::from(radius), 0.0, std::f64::consts::TAU)
+            .map_err(|_| js_error("arc"))?;
+        if fill {
+            self.context.fill();
+        } else {
+            self.context.stroke();
+        }
+        Ok(())
     }
     fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
         &mut self,
