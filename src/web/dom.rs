@@ -63,6 +63,15 @@ pub fn set_text(root: &Element, selector: &str, text: &str) {
     }
 }
 
+/// Sets attribute `name` of `e` to `value` unless it holds that already: reading it is a call, writing
+/// one a mutation, which a canvas with a role (the accessibility tree follows it) pays tens of
+/// microseconds for.
+pub fn set_attr(e: &Element, name: &str, value: &str) {
+    if e.get_attribute(name).as_deref() != Some(value) {
+        let _ = e.set_attribute(name, value);
+    }
+}
+
 pub fn js_err(e: JsValue) -> JsError {
     JsError::new(&format!("{e:?}"))
 }

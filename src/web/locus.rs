@@ -91,9 +91,9 @@ pub fn draw_poles(root: &Element, lv: &mut LocusView, a: &Analysis, o: Output, v
     let _ = c.set_attribute("data-draw-ms", &format!("{draw_ms:.2}"));
     match &overlay {
         Some((key, done, ms, _)) => {
-            let _ = c.set_attribute("data-locus", key);
-            let _ = c.set_attribute("data-locus-values", &done.to_string());
-            let _ = c.set_attribute("data-locus-ms", &format!("{ms:.2}"));
+            dom::set_attr(&c, "data-locus", key);
+            dom::set_attr(&c, "data-locus-values", &done.to_string());
+            dom::set_attr(&c, "data-locus-ms", &format!("{ms:.2}"));
         }
         None => {
             for k in ["data-locus", "data-locus-values", "data-locus-ms"] {

@@ -189,7 +189,7 @@ pub fn layout_attributes(c: &web_sys::HtmlCanvasElement, l: &ChartLayout) {
         ("data-x-range", range(l.x.range)),
         ("data-y-range", range(l.y.range)),
     ] {
-        let _ = c.set_attribute(k, &v);
+        super::dom::set_attr(c, k, &v);
     }
 }
 
