@@ -72,6 +72,117 @@ fn the_patches_turn_each_panel_into_the_next_over_slider_moves() {
     }
 }
 
+/// Whether `html` is in the subset of HTML whose patched DOM is what a parse of it gives (see
+/// `markup_patch`'s module doc); the first thing found outside it.
+fn outside_the_subset(html: &str) -> Option<String> {
+    if html.contains('\r') {
+        return Some("a carriage return".into());
+    }
+    for tag in ["<pre", "<textarea", "<script", "<style"] {
+        if html.contains(tag) {
+            return Some(tag.into());
+        }
+    }
+    // Every tag: `<name` and then ` attr="value"` pieces, each name once and as the parser keeps it.
+    let mut svg = 0usize;
+    let mut section: Vec<&str> = Vec::new();
+    for piece in html.split('<').skip(1) {
+        let tag = &piece[..piece.find('>')? + 1];
+        if let Some(closing) = tag.strip_prefix('/') {
+            let name = closing.trim_end_matches('>');
+            if name == "svg" {
+                svg -= 1;
+            }
+            if ["table", "thead", "tbody"].contains(&name) {
+                section.pop();
+            }
+            continue;
+        }
+        let body = tag.trim_end_matches('>');
+        let (body, closes) = match body.strip_suffix('/') {
+            Some(b) => (b, true),
+            None => (body, false),
+        };
+        let name_len = body.find(' ').unwrap_or(body.len());
+        let name = &body[..name_len];
+        if name == "svg" {
+            svg += 1;
+        }
+        if closes && svg == 0 {
+            return Some(format!("`/>` outside SVG: {tag}"));
+        }
+        if name == "tr" && !matches!(section.last(), Some(&"thead") | Some(&"tbody")) {
+            return Some(format!("a row outside <thead> and <tbody>: {tag}"));
+        }
+        if ["table", "thead", "tbody"].contains(&name) {
+            section.push(name);
+        }
+        let mut rest = &body[name_len..];
+        let mut names: Vec<&str> = Vec::new();
+        while !rest.is_empty() {
+            let Some(after) = rest.strip_prefix(' ') else {
+                return Some(format!("attributes not one space apart: {tag}"));
+            };
+            let Some((a, value)) = after.split_once("=\"") else {
+                return Some(format!("an attribute without a quoted value: {tag}"));
+            };
+            let known_case = ["viewBox", "preserveAspectRatio"].contains(&a);
+            let named = !a.is_empty()
+                && a.bytes()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == b'-');
+            // SVG's attributes in lower case, which the parser would write in camel case.
+            let renamed = ["viewbox", "preserveaspectratio"].contains(&a);
+            if !(named || known_case) || renamed || names.contains(&a) {
+                return Some(format!("attribute `{a}`: {tag}"));
+            }
+            names.push(a);
+            let Some(end) = value.find('"') else {
+                return Some(format!("an unclosed value: {tag}"));
+            };
+            rest = &value[end + 1..];
+        }
+    }
+    None
+}
+
+#[test]
+fn every_panel_is_in_the_subset_the_patches_keep() {
+    for preset in Preset::ALL {
+        let base = preset.scenario();
+        for s in [
+            Some(base.clone()),
+            base.with_number("lqr.q.0", 9.0e5).ok(),
+            base.with_number("vehicle.sprung_mass", 310.0).ok(),
+            base.with_number("pid.body.kp", 2.5e3).ok(),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            let Ok(a) = Analysis::run(&s) else { continue };
+            for html in panels(&a) {
+                assert_eq!(outside_the_subset(&html), None, "{}: {html}", preset.key());
+            }
+        }
+    }
+    // The check itself finds what it looks for.
+    for bad in [
+        "<pre>x</pre>",
+        "<table><tr><td>1</td></tr></table>",
+        "<div/>",
+        "<td a=\"1\" a=\"2\">x</td>",
+        "<td a='1'>x</td>",
+        "<svg viewbox=\"0 0 1 1\"></svg>",
+        "<td hidden>x</td>",
+        "<p>a\r\nb</p>",
+    ] {
+        assert!(outside_the_subset(bad).is_some(), "{bad}");
+    }
+    assert_eq!(
+        outside_the_subset("<table><tbody><tr><td a=\"1\">x</td></tr></tbody></table><svg viewBox=\"0\"><rect width=\"1\"/></svg>"),
+        None
+    );
+}
+
 #[test]
 fn a_small_move_of_the_lqr_weight_parses_nothing() {
     // The LQR's first weight 2 % up, then 2 % more (the first move leaves the paper's case, so the
@@ -97,9 +208,10 @@ fn a_small_move_of_the_lqr_weight_parses_nothing() {
     let p = patches(&old, &new, 6);
     assert!(!p.is_empty());
     for patch in &p {
-        // The path's cell (caption, head, body, then row and cell) in the new markup.
+        // The path's cell in the new markup: the table's third element (caption, head, body), a row
+        // of the body, and the row's element there (its header cells counted, as the path counts).
         let path = patch.path();
-        assert!(path.len() >= 3, "{patch:?}");
+        assert!(path.len() >= 3 && path[0] == 2, "{patch:?}");
         let row = new
             .split("<tbody>")
             .nth(1)
@@ -107,10 +219,16 @@ fn a_small_move_of_the_lqr_weight_parses_nothing() {
             .split("<tr")
             .nth(path[1] + 1)
             .unwrap();
-        let cell = row.split("<td").nth(path[2]).unwrap();
+        let cells: Vec<&str> = row
+            .match_indices('<')
+            .map(|(i, _)| &row[i..])
+            .filter(|c| c.starts_with("<td") || c.starts_with("<th"))
+            .collect();
+        let cell = cells[path[2]];
+        let open = &cell[..cell.find('>').unwrap()];
         assert!(
-            cell.contains("data-suspension=\"lqr\""),
-            "{patch:?} in {cell}"
+            open.contains("data-suspension=\"lqr\""),
+            "{patch:?} in {open}"
         );
     }
 }
@@ -293,6 +411,25 @@ fn markup_that_does_not_scan_is_replaced_whole() {
         );
         assert_eq!(apply(old, &patches(old, new, 3)).as_deref(), Some(new));
     }
+    // A closing tag that changes: the element is replaced whole.
+    for (old, new) in [
+        ("<b></b>", "<b></i>"),
+        ("<p><b>1</b></p >", "<p><b>1</b></p>"),
+        ("<i><b x=\"1\"/></i>", "<i><b x=\"1\"></b></i>"),
+    ] {
+        let p = patches(old, new, 3);
+        assert!(
+            matches!(p.last(), Some(Patch::Outer(..))),
+            "{old} → {new}: {p:?}"
+        );
+        assert_eq!(apply(old, &p).as_deref(), Some(new));
+    }
+    // The model sets the attribute named so, not text inside another value that looks like it.
+    let old = "<td title=\" x=\" x=\"1\">y</td>";
+    let new = "<td title=\" x=\" x=\"2\">y</td>";
+    let p = patches(old, new, 3);
+    assert_eq!(p, vec![Patch::Attribute(vec![0], "x", "2")]);
+    assert_eq!(apply(old, &p).as_deref(), Some(new));
     // A path that leads nowhere, or a text patch to an element.
     assert_eq!(apply("<b>x</b>", &[Patch::Outer(vec![3], "<i></i>")]), None);
     assert_eq!(apply("<b>x</b>", &[Patch::Text(vec![], 0, "y")]), None);

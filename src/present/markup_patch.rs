@@ -13,6 +13,13 @@
 //!
 //! [`apply`] is what the page does with the patches, on markup instead of nodes; the tests check that
 //! it turns the old markup into the new exactly.
+//!
+//! The page's DOM after the patches is what parsing the new markup gives for the markup the crate
+//! writes, a subset of HTML that a test holds every panel to (`tests/markup_patch.rs`): attribute
+//! values in double quotes, each name once and in the case the parser keeps; a table's rows inside
+//! its `<thead>` or `<tbody>`; `/>` only in SVG; no `\r`, and no `<pre>`, `<textarea>`, `<script>` or
+//! `<style>`, whose text the parser reads otherwise. Outside it a patch may set what a parse would
+//! not (or a path may lead nowhere, and then the page sets the whole panel).
 
 /// One change, at a path of element indices from the container (among element children only).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -291,9 +298,13 @@ fn diff_element<'a>(
     } else {
         attribute_changes(x.open, y.open)
     };
+    // The closing tags too (`</b>` against `</i>`, or one that closes itself against one that
+    // does not): the opening tags alone do not tell.
+    fn close<'e>(e: &Element<'e>) -> &'e str {
+        &e.whole[e.open.len() + e.inner.len()..]
+    }
     match changes {
-        // An element that closes itself has nothing inside; any other is compared inside.
-        Some(changes) if x.whole != x.open || x.inner == y.inner => {
+        Some(changes) if close(x) == close(y) => {
             for (name, value) in changes {
                 out.push(Patch::Attribute(here(path), name, value));
             }
@@ -347,11 +358,22 @@ pub fn apply(old: &str, patches: &[Patch<'_>]) -> Option<String> {
                 html.replace_range(start..start + len, new)
             }
             (Patch::Attribute(_, name, value), Some((start, open, _))) => {
-                // The value after ` name="` in the opening tag.
+                // The value after the first piece outside the quotes that ends in ` name=` (as
+                // `attribute_changes` reads the tag; a value may hold ` name="` itself).
                 let tag = &html[start..start + open];
-                let from = start + tag.find(&format!(" {name}=\""))? + name.len() + 3;
-                let to = from + html[from..].find('"')?;
-                html.replace_range(from..to, value);
+                let mut at = 0;
+                let mut pieces = tag.split('"');
+                loop {
+                    let outside = pieces.next()?;
+                    let inside = pieces.next()?;
+                    at += outside.len() + 1;
+                    if outside.ends_with(&format!(" {name}=")) {
+                        let from = start + at;
+                        html.replace_range(from..from + inside.len(), value);
+                        break;
+                    }
+                    at += inside.len() + 1;
+                }
             }
             (Patch::Text(_, k, text), _) => {
                 let node = *nodes(&html[from..to])?.get(*k)?;

@@ -3,9 +3,10 @@
 //! inserting a styled `<span>` into the document. That default costs a DOM layout per label and sets an
 //! inline style, which the page's Content-Security-Policy forbids.
 //!
-//! Lines, rectangles, paths and text are drawn here as plotters-canvas draws them, with two savings
-//! per call into the browser: a style (colour, width, font, anchor) is set only when it changes, and a
-//! path leaves out the vertices that change nothing. Circles, polygons and pixels go to plotters-canvas.
+//! Lines, rectangles, paths, circles and text are drawn here as plotters-canvas draws them, with two
+//! savings per call into the browser: a style (colour, width, font, anchor) is set only when it
+//! changes, and a path leaves out the vertices that change nothing. Polygons and pixels go to
+//! plotters-canvas.
 
 use std::cell::RefCell;
 use std::collections::HashMap;

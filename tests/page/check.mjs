@@ -252,6 +252,19 @@ for (const [w, h] of [[1280, 800], [1024, 768]]) {
   await A.page.reload({ waitUntil: 'load' });
   await ready(A.page);
   same('patched figures against a freshly parsed page', await table(A.page), patched);
+  // Moves of the sprung mass change every suspension's figures, most of them in place: each panel
+  // then reads as a freshly parsed page does too.
+  for (const mass of [355, 310]) {
+    const hash = await A.page.evaluate(() => location.hash);
+    n0 = await updates(A.page);
+    await set(A.page, 'vehicle.sprung_mass', mass);
+    await settle(A.page, n0);
+    const moved = await table(A.page);
+    await A.page.waitForFunction((h) => location.hash !== h, hash, { timeout: 10000 });
+    await A.page.reload({ waitUntil: 'load' });
+    await ready(A.page);
+    same(`figures patched by a move of vehicle.sprung_mass to ${mass} against a freshly parsed page`, await table(A.page), moved);
+  }
 
   // Frames kept (src/web/frames.rs): moves of lqr.q.0 to and fro leave the time charts' axes as they
   // were, so their frames, and the lines under the LQR's, are put back instead of drawn again. The
