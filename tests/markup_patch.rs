@@ -3,7 +3,7 @@
 //! moves; and they replace only what changed.
 
 use sprung::core::scenario::Preset;
-use sprung::present::markup_patch::{apply, patches, plain, worth_patching, Patch};
+use sprung::present::markup_patch::{apply, patches, plain, worth_patching, Patch, PANEL_DEPTH};
 use sprung::present::{benchmarks, cost_panel, figures, hardware_figures};
 use sprung::{Analysis, Scenario};
 
@@ -194,8 +194,12 @@ fn a_small_move_of_the_lqr_weight_parses_nothing() {
     let (a, b) = (run(1.02), run(1.04));
     let mut changed = 0;
     for (old, new) in panels(&a).iter().zip(&panels(&b)) {
-        assert_eq!(check(old, new, 6), 0, "no markup parsed:\n{old}\n{new}");
-        let p = patches(old, new, 6);
+        assert_eq!(
+            check(old, new, PANEL_DEPTH),
+            0,
+            "no markup parsed:\n{old}\n{new}"
+        );
+        let p = patches(old, new, PANEL_DEPTH);
         assert!(worth_patching(&p, new), "{p:?}");
         changed += usize::from(!p.is_empty());
     }
@@ -205,7 +209,7 @@ fn a_small_move_of_the_lqr_weight_parses_nothing() {
     );
     // The table: only the LQR's cells change (each holds its suspension in `data-suspension`).
     let (old, new) = (figures::metrics_table(&a), figures::metrics_table(&b));
-    let p = patches(&old, &new, 6);
+    let p = patches(&old, &new, PANEL_DEPTH);
     assert!(!p.is_empty());
     for patch in &p {
         // The path's cell in the new markup: the table's third element (caption, head, body), a row

@@ -228,6 +228,11 @@ pub fn plain(raw: &str) -> bool {
     !raw.contains('&')
 }
 
+/// How many levels the page compares a figures panel to ([`patches`]): the panel's blocks, their rows
+/// and cells (the table's, a row of figures' spans) and what these hold, down to the texts and the
+/// cost bars' SVG rectangles.
+pub const PANEL_DEPTH: usize = 6;
+
 /// The patches that turn `old` (what the container holds) into `new`, comparing `depth` levels of
 /// elements (0: replace the container's content whenever it differs).
 pub fn patches<'a>(old: &'a str, new: &'a str, depth: usize) -> Vec<Patch<'a>> {

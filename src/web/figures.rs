@@ -51,10 +51,6 @@ thread_local! {
 /// How many figures elements [`render`] fills.
 const PANELS: usize = 7;
 
-/// How many levels of elements [`set_html`] compares: a panel's blocks, their rows and cells (the
-/// table's, a row of figures' spans) and what these hold, down to the texts.
-const DEPTH: usize = 6;
-
 /// Sets `e`'s content to `html`: nothing if it holds that markup already (its key is kept in the
 /// element's `data-html-key`), else only the elements that changed since this function last set it
 /// ([`markup_patch`]) if that is worth it, else all of it.
@@ -70,7 +66,7 @@ fn set_html(e: &Element, slot: usize, html: &str) {
             .get(slot)
             .filter(|(k, _)| current.as_deref() == Some(k.as_str()))
             .is_some_and(|(_, old)| {
-                let p = markup_patch::patches(old, html, DEPTH);
+                let p = markup_patch::patches(old, html, markup_patch::PANEL_DEPTH);
                 markup_patch::worth_patching(&p, html) && patch(e, &p)
             });
         if !patched {
