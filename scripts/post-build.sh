@@ -22,8 +22,11 @@ for f in "$TRUNK_STAGING_DIR"/*.wasm; do
   # and SIMD (.cargo/config.toml enables simd128). -Os: as fast as -O3 on this code within the noise,
   # and 2.7 KB smaller gzipped (BENCHMARKS.md, "Sixth pass"). --converge repeats it until the size
   # stops falling. The producers and target-features sections are for tools, not browsers: 231 bytes
-  # gzipped.
-  "$opt" -Os --converge --strip-producers --strip-target-features --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
+  # gzipped. --low-memory-unused lets wasm-opt fold a constant added to an address into the load's or
+  # store's offset (1.6 KB gzipped, BENCHMARKS.md, "Fourteenth pass"): its assumption, that nothing
+  # is stored in the first 1 KB of memory, holds for rustc's wasm32 layout, where the 1 MiB stack
+  # comes first and grows down towards address 0, and the data begins at 1 MiB.
+  "$opt" -Os --converge --low-memory-unused --strip-producers --strip-target-features --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
     --enable-reference-types --enable-multivalue "${names[@]}" "$f" -o "$f.opt"
   mv "$f.opt" "$f"
   echo "post-build: $("$opt" --version) -Os $(basename "$f"): $before -> $(stat -c %s "$f") bytes" >&2

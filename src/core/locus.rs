@@ -63,7 +63,7 @@ pub fn values(key: &str, from: f64, to: f64, n: usize, log: bool) -> Result<Vec<
             match i {
                 0 => from,
                 _ if i == n - 1 => to,
-                _ if log => 10f64.powf(u),
+                _ if log => crate::numeric::pow10(u),
                 _ => u,
             }
         })

@@ -54,7 +54,7 @@ impl GridAxis {
                 } else if i == n - 1 {
                     self.hi
                 } else {
-                    10f64.powf(a + (b - a) * i as f64 / (n - 1) as f64)
+                    crate::numeric::pow10(a + (b - a) * i as f64 / (n - 1) as f64)
                 }
             })
             .collect())

@@ -144,7 +144,7 @@ pub struct Tuner {
 fn to_gains(active: &[usize], x: &[f64]) -> Gains {
     let mut g = [0.0; 6];
     for (&i, &v) in active.iter().zip(x) {
-        g[i] = 10f64.powf(v);
+        g[i] = crate::numeric::pow10(v);
     }
     g
 }

@@ -29,6 +29,36 @@ pub fn sort_by<T>(v: &mut [T], mut cmp: impl FnMut(&T, &T) -> std::cmp::Ordering
     }
 }
 
+/// 10^x. The page's wasm takes libm's `pow`, which it carries anyway, rather than the second copy of
+/// the same code that `f64::powf` links there (compiler_builtins' port of the same library): the same
+/// bits (BENCHMARKS.md, "Fourteenth pass"), about 1.3 KB less. Natively the platform's `powf`, as
+/// before.
+#[inline]
+pub fn pow10(x: f64) -> f64 {
+    #[cfg(target_arch = "wasm32")]
+    {
+        libm::pow(10.0, x)
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        10f64.powf(x)
+    }
+}
+
+/// √(a² + b²) without undue overflow: in the page's wasm libm's `hypot` (which num-complex's norm
+/// links there anyway), natively the platform's, as [`pow10`] does for `powf`.
+#[inline]
+pub fn hypot(a: f64, b: f64) -> f64 {
+    #[cfg(target_arch = "wasm32")]
+    {
+        libm::hypot(a, b)
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        a.hypot(b)
+    }
+}
+
 /// True when every entry is finite.
 pub(crate) fn all_finite(m: &DMatrix<f64>) -> bool {
     m.iter().all(|v| v.is_finite())

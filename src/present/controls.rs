@@ -286,7 +286,9 @@ pub fn all_specs() -> impl Iterator<Item = &'static Spec> {
 /// the pole loci sweep a parameter over this range.
 pub fn slider_range(path: &str) -> Option<(f64, f64, bool)> {
     match spec(path)?.kind {
-        Kind::Log { lo, hi, .. } => Some((10f64.powf(lo), 10f64.powf(hi), true)),
+        Kind::Log { lo, hi, .. } => {
+            Some((crate::numeric::pow10(lo), crate::numeric::pow10(hi), true))
+        }
         Kind::Linear { min, max, .. } => Some((min, max, false)),
         _ => None,
     }
@@ -426,7 +428,7 @@ pub fn slider_value(kind: &Kind, position: f64) -> f64 {
             if zero && position < lo {
                 0.0
             } else {
-                10f64.powf(position)
+                crate::numeric::pow10(position)
             }
         }
         _ => position,

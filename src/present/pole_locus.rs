@@ -247,7 +247,7 @@ pub fn nearest_pole(
         .flat_map(|s| s.pole_zero.poles.iter().map(move |p| (s.which, *p)))
         .filter_map(|(w, p)| {
             let (x, y) = layout.to_pixel(p.re, p.im);
-            let d = (x - px).hypot(y - py);
+            let d = crate::numeric::hypot(x - px, y - py);
             (d.is_finite() && d <= radius).then_some((w, p, d))
         })
         .min_by(|a, b| a.2.total_cmp(&b.2))
@@ -468,7 +468,7 @@ mod tests {
                 let (qx, qy) = layout.to_pixel(q.re, q.im);
                 // No pole is nearer to the pointer than the one returned.
                 assert!(
-                    (qx - x - 1.0).hypot(qy - y) <= 1.0 + 1e-9,
+                    crate::numeric::hypot(qx - x - 1.0, qy - y) <= 1.0 + 1e-9,
                     "{w:?} {q:?} for {p:?}"
                 );
             }

@@ -323,7 +323,7 @@ pub fn nearest(
         .filter_map(|(i, p)| {
             let f = p.figures.as_ref().ok()?;
             let (x, y) = layout.to_pixel(f.tyre_load, f.aw);
-            let d = (x - px).hypot(y - py);
+            let d = crate::numeric::hypot(x - px, y - py);
             (d.is_finite() && d <= radius).then_some((i, d))
         })
         .min_by(|a, b| a.1.total_cmp(&b.1))
@@ -508,7 +508,7 @@ mod tests {
         let g = t.run.points[got].figures.as_ref().unwrap();
         let (gx, gy) = layout.to_pixel(g.tyre_load, g.aw);
         assert!(
-            (gx - px).hypot(gy - py) <= 1e-9,
+            crate::numeric::hypot(gx - px, gy - py) <= 1e-9,
             "{got} is not at the pixel of {i}"
         );
         assert_eq!(nearest(&t, &layout, -5.0, 5.0, 6.0), None);

@@ -156,7 +156,7 @@ pub fn freq_points(a: &Analysis) -> Vec<f64> {
     let mut centres: Vec<(f64, f64)> = vec![(f_ip, 1e-4 * f_ip)];
     for s in &a.suspensions {
         for p in &s.pole_zero.poles {
-            let w = p.re.hypot(p.im);
+            let w = crate::numeric::hypot(p.re, p.im);
             if p.im > 0.0 && p.re.abs() < 0.1 * w {
                 centres.push((p.im / tau, (p.re.abs() / tau).max(1e-6 * p.im / tau)));
             }

@@ -39,7 +39,7 @@ impl Scale {
     pub fn inverse(self, u: f64) -> f64 {
         match self {
             Scale::Linear => u,
-            Scale::Log10 => 10f64.powf(u),
+            Scale::Log10 => crate::numeric::pow10(u),
             Scale::SymLog { s0 } => s0 * u.sinh(),
         }
     }

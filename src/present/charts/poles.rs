@@ -320,7 +320,7 @@ fn draw_branches<DB: DrawingBackend>(
             let (px, py) = plot.map_coordinate(&pu);
             let (qx, qy) = plot.map_coordinate(&qu);
             let (dx, dy) = ((qx - px) as f64, (qy - py) as f64);
-            let len = dx.hypot(dy);
+            let len = crate::numeric::hypot(dx, dy);
             if len.is_nan() || len <= 0.5 {
                 continue;
             }

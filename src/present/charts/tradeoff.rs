@@ -199,13 +199,14 @@ pub fn draw_tradeoff<DB: DrawingBackend>(
             [(xlo, hi), (xhi, lo)],
             b.colour.mix(0.16).filled(),
         ))?;
-        let px = layout.y.to_pixel(10f64.powf(lo)) - layout.y.to_pixel(10f64.powf(hi));
+        let px = layout.y.to_pixel(crate::numeric::pow10(lo))
+            - layout.y.to_pixel(crate::numeric::pow10(hi));
         if px.abs() > 1.3 * font && !b.label.is_empty() {
             // The label's extent, as points for the legend to avoid (about 0.55 em a character).
             let width = b.label.chars().count() as f64 * 0.55 * font;
             let (x0, x1) = (
-                layout.x.to_pixel(10f64.powf(xhi)) - width,
-                layout.x.to_pixel(10f64.powf(xhi)),
+                layout.x.to_pixel(crate::numeric::pow10(xhi)) - width,
+                layout.x.to_pixel(crate::numeric::pow10(xhi)),
             );
             for k in 0..=8 {
                 let px = x0 + (x1 - x0) * k as f64 / 8.0;

@@ -129,11 +129,9 @@ pub(super) fn stability_notes(scenarios: &[ScenarioReport], analyses: &[&Analysi
             // ω ≈ √((ks + kus)/mus).
             let v = a.scenario.plant_vehicle();
             let hop = ((v.suspension_stiffness + v.tyre_stiffness) / v.unsprung_mass).sqrt();
-            if first
-                .unstable_poles
-                .iter()
-                .any(|p| p[1] != 0.0 && (p[0].hypot(p[1]) / hop - 1.0).abs() < 0.25)
-            {
+            if first.unstable_poles.iter().any(|p| {
+                p[1] != 0.0 && (crate::numeric::hypot(p[0], p[1]) / hop - 1.0).abs() < 0.25
+            }) {
                 let _ = write!(
                     note,
                     " (the wheel-hop mode; √((ks + kus)/mus) = {} rad/s)",

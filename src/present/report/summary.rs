@@ -15,8 +15,10 @@ pub(super) fn dedup_pairs(mut v: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
         a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1]))
     });
     v.dedup_by(|a, b| {
-        let scale = a[0].hypot(a[1]).max(b[0].hypot(b[1])).max(1.0);
-        (a[0] - b[0]).hypot(a[1] - b[1]) <= 1e-9 * scale
+        let scale = crate::numeric::hypot(a[0], a[1])
+            .max(crate::numeric::hypot(b[0], b[1]))
+            .max(1.0);
+        crate::numeric::hypot(a[0] - b[0], a[1] - b[1]) <= 1e-9 * scale
     });
     v
 }
@@ -54,7 +56,7 @@ pub(super) fn summarise(s: Suspension, a: &Analysis) -> SuspensionSummary {
     let scale = pz
         .poles
         .iter()
-        .map(|p| p.re.hypot(p.im))
+        .map(|p| crate::numeric::hypot(p.re, p.im))
         .fold(1.0, f64::max);
     let tol = AXIS_TOL * scale;
     let unstable = dedup_pairs(
