@@ -269,6 +269,7 @@ pub static GROUPS: &[(&str, &[Spec])] = &[
 /// `actuator.max_force` (null: unlimited; 0 itself is no valid limit).
 pub const NULL_AT_ZERO: &[&str] = &["actuator.max_force"];
 
+pub mod reads;
 mod values;
 pub use values::{apply, get};
 

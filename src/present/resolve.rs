@@ -23,6 +23,8 @@ pub enum Resolution<T> {
 pub struct Resolved<T> {
     pub resolution: Resolution<T>,
     pub errors: Vec<FieldError>,
+    /// The values not dropped: those the scenario run (or found unchanged) holds.
+    pub kept: Vec<(String, Raw)>,
 }
 
 /// Applies `values` to `base`; a value that [`controls::apply`] or `run` rejects is dropped and the
@@ -84,7 +86,11 @@ pub fn resolve<T>(
             }
         }
     };
-    Resolved { resolution, errors }
+    Resolved {
+        resolution,
+        errors,
+        kept: values,
+    }
 }
 
 #[cfg(test)]
@@ -114,6 +120,7 @@ mod tests {
         }
         assert_eq!(r.errors.len(), 1);
         assert_eq!(r.errors[0].field, "lqr.r");
+        assert_eq!(r.kept, [num("vehicle.sprung_mass", 300.0)]);
         assert!(r.errors[0].message.contains("lqr.r"));
     }
 

@@ -15,7 +15,7 @@ use crate::core::analysis::Analysis;
 use crate::core::scenario::Scenario;
 use crate::error::FieldError;
 use crate::present::markup;
-use crate::present::resolve::{resolve, Resolution};
+use crate::present::resolve::{resolve, Resolution, Resolved};
 use crate::present::tuning::tuned_cost;
 
 /// Runs with more samples per signal than this are computed a stage per frame, with a progress line,
@@ -94,7 +94,7 @@ pub fn mount_with(
 ) -> Result<App, JsError> {
     root.set_inner_html(&markup::shell());
     root.class_list().add_1("sprung-app").map_err(dom::js_err)?;
-    super::modes::set_present(root, super::modes::is_present());
+    super::modes::set_present(root, super::modes::class_present());
     let state = Rc::new(RefCell::new(State::new(root, initial.clone(), options)));
     share::install_url_writer(&state);
     sync::write_controls(root, &initial);
@@ -150,7 +150,8 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
     let follow_up = std::mem::take(&mut s.stage_next);
     s.tune_watch &= follow_up;
     let root = s.root.clone();
-    let (values, bad) = sync::read_controls(&s.value_elements);
+    sync::read_stale(&s.value_elements, &mut s.reads);
+    let (values, bad) = s.reads.pending();
     let errors: Vec<FieldError> = bad
         .into_iter()
         .map(|p| {
@@ -165,7 +166,11 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
     let from_whole_scenario = loaded.is_some();
     let base = loaded.unwrap_or_else(|| s.scenario.clone());
     let (shown, redraw, engine) = (&s.scenario, s.redraw, &mut s.engine);
-    let resolved = resolve(
+    let Resolved {
+        resolution,
+        errors,
+        kept,
+    } = resolve(
         &base,
         values,
         errors,
@@ -178,29 +183,27 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
             job
         },
     );
-    let job = match resolved.resolution {
+    status::show_errors(&root, &errors);
+    let job = match resolution {
         Resolution::Unchanged => {
             // Nothing valid changed: keep what is on the screen, and drop a long run still computing a
             // setting the controls no longer show.
+            s.reads.settle(&kept);
             s.job = None;
             s.tune_watch = false;
-            status::show_errors(&root, &resolved.errors);
             return false;
         }
         Resolution::Failed => {
             s.tune_watch = false;
-            status::show_errors(&root, &resolved.errors);
             if from_whole_scenario {
                 // An imported file or a link that cannot be computed changes nothing: the controls go
                 // back to the settings on the screen (the message stays).
                 sync::write_controls(&root, &s.scenario);
+                s.reads.forget();
             }
             return false;
         }
-        Resolution::Ran { value: job, .. } => {
-            status::show_errors(&root, &resolved.errors);
-            job
-        }
+        Resolution::Ran { value: job, .. } => job,
     };
     // A newer setting replaces a long run still in progress.
     s.job = None;
@@ -217,6 +220,10 @@ fn run_update(st: &Rc<RefCell<State>>) -> bool {
         // A follow-up's stages start in the next frame: this one has read the controls and begun.
         return !follow_up && continue_job(st);
     }
+    // The scenario shown, and the next update's base, now holds the values kept. (A staged run's
+    // become the base only when it completes: they stay pending, and applying them again to the
+    // scenario that holds them changes nothing.)
+    s.reads.settle(&kept);
     let te = dom::now_ms();
     s.engine.finish(job);
     engine_ms += dom::now_ms() - te;

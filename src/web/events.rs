@@ -227,6 +227,7 @@ fn on_input(st: &Rc<RefCell<State>>, ev: &Event) {
         // Dragging shows the slider's locus (until the drag ends, or focus leaves it).
         s.views.locus.dragging = (ev.type_() == "input").then_some(key);
     }
+    s.reads.touch(&path);
     s.last_edited = Some(path);
     s.dirty = true;
 }

@@ -17,6 +17,7 @@ use crate::core::scenario::Scenario;
 use crate::core::Output;
 use crate::present::charts::PzView;
 use crate::present::controls;
+use crate::present::controls::reads::Reads;
 
 /// How the app ties itself to the page.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -88,7 +89,9 @@ pub(super) struct State {
     pub url_timer: Option<i32>,
     pub url_writer: Option<Rc<Closure<dyn FnMut()>>>,
     /// The element that holds each control's config value, looked up once at mount.
-    pub value_elements: Vec<(&'static controls::Spec, Element)>,
+    pub value_elements: Vec<(&'static controls::Spec, sync::Control)>,
+    /// What the page knows of those controls between updates (read, touched, applied).
+    pub reads: Reads,
     /// The view switcher and the frequency, robustness and animation views.
     pub views: views::Views,
     /// A PID tuning in progress, a slice per frame ([`super::tune`]), with the scenario it tunes.
@@ -112,6 +115,8 @@ impl State {
     /// The state of an app just mounted into `root` (whose markup is in place), before its first
     /// update.
     pub fn new(root: &Element, initial: Scenario, options: MountOptions) -> State {
+        let value_elements = sync::value_elements(root);
+        let reads = Reads::new(value_elements.iter().map(|(spec, _)| spec.path));
         State {
             root: root.clone(),
             options,
@@ -131,7 +136,8 @@ impl State {
             drawing: None,
             url_timer: None,
             url_writer: None,
-            value_elements: sync::value_elements(root),
+            value_elements,
+            reads,
             views: views::Views::default(),
             tuner: None,
             tuned: None,
@@ -171,6 +177,7 @@ pub(super) fn load_scenario(st: &Rc<RefCell<State>>, scenario: Scenario, push_hi
     let root = st.borrow().root.clone();
     sync::write_controls(&root, &scenario);
     let mut s = st.borrow_mut();
+    s.reads.forget();
     s.pending_base = Some(scenario);
     s.last_edited = None;
     s.dirty = true;

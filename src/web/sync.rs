@@ -1,63 +1,73 @@
-//! The controls in the DOM and the config values they hold: reading them all ([`read_controls`]),
-//! showing a scenario in them ([`write_controls`]) and keeping each slider and its number box in step
-//! ([`pair`]). Which controls exist and how a slider maps to a value is in
+//! The controls in the DOM and the config values they hold: reading those an event touched
+//! ([`read_stale`]), showing a scenario in them ([`write_controls`]) and keeping each slider and its
+//! number box in step ([`pair`]). Which controls exist and how a slider maps to a value is in
 //! [`crate::present::controls`].
 
 use std::collections::HashMap;
 
-use web_sys::Element;
+use web_sys::{Element, HtmlInputElement, HtmlSelectElement};
 
 use super::dom::{as_input, as_select, attr_sel, query, query_all};
 use crate::core::scenario::{Scenario, Weighting};
+use crate::present::controls::reads::{Read, Reads};
 use crate::present::controls::{self, Kind, Raw, Spec};
 use crate::present::format::{exact_text, six_digits};
 
+/// A control's value element, typed once at mount: a number box, a checkbox, or a select with its
+/// options in the markup's order.
+pub(super) enum Control {
+    Number(HtmlInputElement),
+    Check(HtmlInputElement),
+    Select(HtmlSelectElement, &'static [(&'static str, &'static str)]),
+}
+
 /// The element holding each control's config value: the number box, checkbox or select.
-pub(super) fn value_elements(root: &Element) -> Vec<(&'static Spec, Element)> {
+pub(super) fn value_elements(root: &Element) -> Vec<(&'static Spec, Control)> {
     controls::all_specs()
         .filter_map(|spec| {
             let sel = attr_sel("name", spec.path);
-            let el = match spec.kind {
-                Kind::Check => query(root, &format!("input{sel}")),
-                Kind::Select(_) => query(root, &format!("select{sel}")),
-                _ => query(root, &format!("input{sel}[data-role=number]")),
+            let control = match spec.kind {
+                Kind::Check => Control::Check(as_input(&query(root, &format!("input{sel}"))?)?),
+                Kind::Select(options) => {
+                    Control::Select(as_select(&query(root, &format!("select{sel}"))?)?, options)
+                }
+                _ => Control::Number(as_input(&query(
+                    root,
+                    &format!("input{sel}[data-role=number]"),
+                )?)?),
             };
-            el.map(|e| (spec, e))
+            Some((spec, control))
         })
         .collect()
 }
 
-/// Reads every control: (path, value) pairs, and the paths whose text is not a number.
-pub(super) fn read_controls(
-    elements: &[(&'static Spec, Element)],
-) -> (Vec<(String, Raw)>, Vec<String>) {
-    let mut values = Vec::with_capacity(elements.len());
-    let mut bad = Vec::new();
-    for (spec, el) in elements {
-        match spec.kind {
-            Kind::Check => {
-                if let Some(i) = as_input(el) {
-                    values.push((spec.path.to_string(), Raw::Bool(i.checked())));
+/// Reads the controls that `reads` holds stale (an event touched them) from their elements. A
+/// select is read by its selected index, a number rather than a string across the boundary.
+pub(super) fn read_stale(elements: &[(&'static Spec, Control)], reads: &mut Reads) {
+    let stale: Vec<usize> = reads.stale().collect();
+    for i in stale {
+        let Some((_, control)) = elements.get(i) else {
+            continue;
+        };
+        let read = match control {
+            Control::Number(input) => {
+                let v = input.value_as_number();
+                if v.is_finite() {
+                    Read::Value(Raw::Number(v))
+                } else {
+                    Read::NotANumber
                 }
             }
-            Kind::Select(_) => {
-                if let Some(s) = as_select(el) {
-                    values.push((spec.path.to_string(), Raw::Text(s.value())));
-                }
+            Control::Check(input) => Read::Value(Raw::Bool(input.checked())),
+            Control::Select(select, options) => {
+                let option = usize::try_from(select.selected_index())
+                    .ok()
+                    .and_then(|k| options.get(k));
+                Read::Value(Raw::Text(option.map_or("", |o| o.0).to_string()))
             }
-            _ => {
-                if let Some(i) = as_input(el) {
-                    let v = i.value_as_number();
-                    if v.is_finite() {
-                        values.push((spec.path.to_string(), Raw::Number(v)));
-                    } else {
-                        bad.push(spec.path.to_string());
-                    }
-                }
-            }
-        }
+        };
+        reads.record(i, read);
     }
-    (values, bad)
 }
 
 /// Shows only the controls that LQR weighting `w` uses (the others get the `hidden` attribute and stay
