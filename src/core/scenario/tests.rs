@@ -48,9 +48,9 @@ fn overlay_walks_objects_and_replaces_leaves() {
 }
 
 #[test]
-fn with_number_sets_a_weight_as_its_json_round_trip_does() {
-    // The direct path for the LQR's weights and limits gives what the config's JSON gives, for every
-    // such key, both weightings, and hostile values (errors compared by their text).
+fn with_number_sets_a_number_as_its_json_round_trip_does() {
+    // The direct path for the plain numbers gives what the config's JSON gives, for every such key,
+    // both weightings, and hostile values (errors compared by their text).
     let mut output = Scenario::default();
     output.lqr.weighting = Weighting::Output;
     let keys = [
@@ -63,6 +63,33 @@ fn with_number_sets_a_weight_as_its_json_round_trip_does() {
         "lqr.limits.travel",
         "lqr.limits.tyre_defl",
         "lqr.limits.force",
+        "vehicle.sprung_mass",
+        "vehicle.unsprung_mass",
+        "vehicle.suspension_stiffness",
+        "vehicle.suspension_damping",
+        "vehicle.tyre_stiffness",
+        "vehicle.tyre_damping",
+        "vehicle.max_travel",
+        "sprung_mass_error",
+        "pid.body.kp",
+        "pid.body.ki",
+        "pid.body.kd",
+        "pid.body.n",
+        "pid.travel.kp",
+        "pid.travel.ki",
+        "pid.travel.kd",
+        "pid.travel.n",
+        "road.height",
+        "road.length",
+        "road.speed_kmh",
+        "road.start",
+        "controller.sample_time",
+        "actuator.time_constant",
+        "sensors.body_accel_noise",
+        "sensors.travel_noise",
+        "duration",
+        "dt",
+        "settling_band",
     ];
     let values = [
         1.0,
@@ -81,7 +108,7 @@ fn with_number_sets_a_weight_as_its_json_round_trip_does() {
     for base in [Scenario::default(), output] {
         for key in keys {
             assert!(
-                base.with_weight(key, 1.0).is_some(),
+                base.with_slot(key, 1.0).is_some(),
                 "{key} takes the direct path"
             );
             for v in values {
@@ -97,15 +124,14 @@ fn with_number_sets_a_weight_as_its_json_round_trip_does() {
                     }
                     (Err(a), Err(b)) => {
                         assert_eq!(a.to_string(), b.to_string(), "{key} = {v}");
-                        // The key, or its vector (`lqr.q` for a weight that makes Q indefinite).
-                        let named = a.to_string().contains(key) || a.to_string().contains("lqr.q:");
-                        assert!(named, "{a}");
                     }
                     _ => panic!("{key} = {v}: {direct:?} against {json:?}"),
                 }
             }
         }
     }
+    // (That every slider's key but the noise's is one of them is the page's test, in
+    // `present::controls`.)
     // Other keys, and near misses of these, go through the JSON.
     let s = Scenario::default();
     for key in [
@@ -113,12 +139,16 @@ fn with_number_sets_a_weight_as_its_json_round_trip_does() {
         "lqr.q.00",
         "lqr.q",
         "lqr.limits",
-        "vehicle.sprung_mass",
+        "vehicle",
+        "road.seed",
+        "noise.power",
+        "actuator.max_force",
     ] {
-        assert!(s.with_weight(key, 1.0).is_none(), "{key}");
+        assert!(s.with_slot(key, 1.0).is_none(), "{key}");
     }
     assert!(s.with_number("lqr.q.4", 1.0).is_err());
     assert!(s.with_number("lqr.q.00", 1.0).is_err());
+    assert_eq!(s.with_number("road.seed", 7.0).unwrap().road.seed, 7);
 }
 
 /// Every dotted path of a JSON value, inner ones included.

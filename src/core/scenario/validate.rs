@@ -135,31 +135,20 @@ impl Scenario {
     /// `lqr.limits.body_accel`, `vehicle.sprung_mass`) set to `value`, validated. The error names
     /// the key.
     pub fn with_number(&self, path: &str, value: f64) -> Result<Scenario> {
-        match self.with_weight(path, value) {
+        match self.with_slot(path, value) {
             Some(result) => result,
             None => self.with_number_by_json(path, value),
         }
     }
 
-    /// [`Scenario::with_number`] for the LQR's weights and limits, the keys the trade-off map and
-    /// the pole loci sweep: set in place and validated. The JSON round trip of
-    /// [`Scenario::with_number_by_json`] gives the same scenario (a float reads back to the bit) and
-    /// the same errors, at about a hundredth of the cost. `None` for any other key.
-    pub(super) fn with_weight(&self, path: &str, value: f64) -> Option<Result<Scenario>> {
+    /// [`Scenario::with_number`] for the keys of [`Scenario::number_slot`] (every slider's but the
+    /// noise's, the keys the trade-off map and the pole loci sweep): set in place and validated. The
+    /// JSON round trip of [`Scenario::with_number_by_json`] gives the same scenario (a float reads
+    /// back to the bit) and the same errors, at about a hundredth of the cost. `None` for any other
+    /// key.
+    pub(super) fn with_slot(&self, path: &str, value: f64) -> Option<Result<Scenario>> {
         let mut s = self.clone();
-        let l = &mut s.lqr;
-        let slot = match path {
-            "lqr.q.0" => l.q.get_mut(0)?,
-            "lqr.q.1" => l.q.get_mut(1)?,
-            "lqr.q.2" => l.q.get_mut(2)?,
-            "lqr.q.3" => l.q.get_mut(3)?,
-            "lqr.r" => &mut l.r,
-            "lqr.limits.body_accel" => &mut l.limits.body_accel,
-            "lqr.limits.travel" => &mut l.limits.travel,
-            "lqr.limits.tyre_defl" => &mut l.limits.tyre_defl,
-            "lqr.limits.force" => &mut l.limits.force,
-            _ => return None,
-        };
+        let slot = s.number_slot(path)?;
         if !value.is_finite() {
             return Some(Err(Error::NotFinite {
                 field: path.into(),
@@ -168,6 +157,52 @@ impl Scenario {
         }
         *slot = value;
         Some(s.validate().map(|()| s))
+    }
+
+    /// The float at config key `path`, for the keys of a plain float: the vehicle's, the LQR's
+    /// weights and limits, the PID gains and filters, the bump's, the hardware's and the times'. `None`
+    /// for any other key (an integer, an option such as the noise's or the force limit, a word, or no
+    /// key).
+    pub(crate) fn number_slot(&mut self, path: &str) -> Option<&mut f64> {
+        Some(match path {
+            "lqr.q.0" => self.lqr.q.get_mut(0)?,
+            "lqr.q.1" => self.lqr.q.get_mut(1)?,
+            "lqr.q.2" => self.lqr.q.get_mut(2)?,
+            "lqr.q.3" => self.lqr.q.get_mut(3)?,
+            "lqr.r" => &mut self.lqr.r,
+            "lqr.limits.body_accel" => &mut self.lqr.limits.body_accel,
+            "lqr.limits.travel" => &mut self.lqr.limits.travel,
+            "lqr.limits.tyre_defl" => &mut self.lqr.limits.tyre_defl,
+            "lqr.limits.force" => &mut self.lqr.limits.force,
+            "vehicle.sprung_mass" => &mut self.vehicle.sprung_mass,
+            "vehicle.unsprung_mass" => &mut self.vehicle.unsprung_mass,
+            "vehicle.suspension_stiffness" => &mut self.vehicle.suspension_stiffness,
+            "vehicle.suspension_damping" => &mut self.vehicle.suspension_damping,
+            "vehicle.tyre_stiffness" => &mut self.vehicle.tyre_stiffness,
+            "vehicle.tyre_damping" => &mut self.vehicle.tyre_damping,
+            "vehicle.max_travel" => &mut self.max_travel,
+            "sprung_mass_error" => &mut self.sprung_mass_error,
+            "pid.body.kp" => &mut self.pid.body.kp,
+            "pid.body.ki" => &mut self.pid.body.ki,
+            "pid.body.kd" => &mut self.pid.body.kd,
+            "pid.body.n" => &mut self.pid.body.n,
+            "pid.travel.kp" => &mut self.pid.travel.kp,
+            "pid.travel.ki" => &mut self.pid.travel.ki,
+            "pid.travel.kd" => &mut self.pid.travel.kd,
+            "pid.travel.n" => &mut self.pid.travel.n,
+            "road.height" => &mut self.road.height,
+            "road.length" => &mut self.road.length,
+            "road.speed_kmh" => &mut self.road.speed_kmh,
+            "road.start" => &mut self.road.start,
+            "controller.sample_time" => &mut self.controller.sample_time,
+            "actuator.time_constant" => &mut self.actuator.time_constant,
+            "sensors.body_accel_noise" => &mut self.sensors.body_accel_noise,
+            "sensors.travel_noise" => &mut self.sensors.travel_noise,
+            "duration" => &mut self.duration,
+            "dt" => &mut self.dt,
+            "settling_band" => &mut self.settling_band,
+            _ => return None,
+        })
     }
 
     /// [`Scenario::with_number`] for any key: through the config's JSON, so that every numeric key

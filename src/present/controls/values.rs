@@ -31,6 +31,17 @@ pub fn get(s: &Scenario, path: &str) -> Option<Raw> {
 /// Applies control values (path, raw) to a copy of `base`. Numbers must be finite; keys and types are
 /// checked by serde exactly as for a config file. Range checks are left to [`Scenario::validate`].
 pub fn apply(base: &Scenario, values: &[(String, Raw)]) -> Result<Scenario, FieldError> {
+    // Finite numbers at the keys of plain floats (a slider's) are set in place: the config's JSON
+    // gives the same scenario, as a float reads back to the bit (`Scenario::with_number`'s test),
+    // without serialising the scenario and reading a section back.
+    let mut direct = base.clone();
+    let all_direct = values.iter().all(|(path, raw)| match raw {
+        Raw::Number(x) if x.is_finite() => direct.number_slot(path).map(|v| *v = *x).is_some(),
+        _ => false,
+    });
+    if all_direct {
+        return Ok(direct);
+    }
     let (v, changed) = config_of(base, values)?;
     read_back(base, &v, &changed)
 }
@@ -178,6 +189,41 @@ mod tests {
                 "{} is not a config key",
                 spec.path
             );
+        }
+    }
+
+    #[test]
+    fn every_slider_but_the_noises_sets_its_float_in_place_as_the_json_does() {
+        use crate::core::scenario::Preset;
+        for spec in all_specs() {
+            let slider = matches!(spec.kind, Kind::Linear { .. } | Kind::Log { .. });
+            // The noise's keys and the force limit are in options.
+            let plain =
+                slider && !spec.path.starts_with("noise.") && !NULL_AT_ZERO.contains(&spec.path);
+            let mut s = Scenario::default();
+            assert_eq!(s.number_slot(spec.path).is_some(), plain, "{}", spec.path);
+            if !plain {
+                continue;
+            }
+            // Each preset's value and a value off every preset's, set in place and through the
+            // config's JSON: the same scenario (to the bit of every float: compared as JSON too).
+            for p in Preset::ALL {
+                let base = p.scenario();
+                let Some(Raw::Number(x)) = get(&base, spec.path) else {
+                    panic!("{}", spec.path)
+                };
+                for v in [x, x * 1.5 + 1e-3, -0.0] {
+                    let values = [(spec.path.to_string(), Raw::Number(v))];
+                    let direct = apply(&base, &values).expect("a finite number applies");
+                    let (json, changed) = config_of(&base, &values).unwrap();
+                    let by_json = read_back(&base, &json, &changed).unwrap();
+                    assert_eq!(direct, by_json, "{} = {v}", spec.path);
+                    assert_eq!(
+                        serde_json::to_string(&direct).unwrap(),
+                        serde_json::to_string(&by_json).unwrap()
+                    );
+                }
+            }
         }
     }
 
