@@ -103,6 +103,34 @@ const IN_LANES: bool = cfg!(not(target_arch = "wasm32"));
 /// from 0 with a strict comparison). Four running maxima, one per lane: the maximum of exact values
 /// does not depend on the order they are taken in.
 pub(crate) fn largest_deviation(y: &[f64], y0: f64) -> f64 {
+    // The page's wasm: simd128's pseudo-maximum, `m < d ? d : m` in each lane, is the running
+    // maximum's step, in two vectors of two lanes.
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    {
+        use core::arch::wasm32::{f64x2, f64x2_abs, f64x2_extract_lane, f64x2_pmax, f64x2_splat};
+        let c = f64x2_splat(y0);
+        let (mut m0, mut m1) = (f64x2_splat(0.0), f64x2_splat(0.0));
+        let quads = y.len() / 4;
+        for i in 0..quads {
+            let k = 4 * i;
+            let d0 = f64x2_abs(core::arch::wasm32::f64x2_sub(f64x2(y[k], y[k + 1]), c));
+            let d1 = f64x2_abs(core::arch::wasm32::f64x2_sub(f64x2(y[k + 2], y[k + 3]), c));
+            m0 = f64x2_pmax(m0, d0);
+            m1 = f64x2_pmax(m1, d1);
+        }
+        let lanes = [
+            f64x2_extract_lane::<0>(m0),
+            f64x2_extract_lane::<1>(m0),
+            f64x2_extract_lane::<0>(m1),
+            f64x2_extract_lane::<1>(m1),
+        ];
+        return y[4 * quads..]
+            .iter()
+            .map(|v| (v - y0).abs())
+            .chain(lanes)
+            .fold(0.0, |m, d| if d > m { d } else { m });
+    }
+    #[allow(unreachable_code)]
     if !IN_LANES {
         return y.iter().fold(0.0, |m, v| {
             let d = (v - y0).abs();

@@ -8,7 +8,7 @@
 //! the lanes are a pair of scalars, which the tests run against the scalar loops.
 
 use crate::core::comfort::{CASCADE_C_START, CASCADE_N};
-use crate::core::simulate::{at_rest, flush, Discrete, Trace, TINY};
+use crate::core::simulate::{Discrete, Trace, REST_BELOW, TINY};
 
 /// Two f64 lanes. Every operation is lane-wise IEEE arithmetic.
 #[derive(Clone, Copy)]
@@ -54,6 +54,10 @@ impl F2 {
     fn hi(self) -> f64 {
         core::arch::wasm32::f64x2_extract_lane::<1>(self.0)
     }
+    #[inline(always)]
+    fn both(self) -> [f64; 2] {
+        [self.lo(), self.hi()]
+    }
 }
 
 #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
@@ -87,6 +91,10 @@ impl F2 {
     fn hi(self) -> f64 {
         self.0[1]
     }
+    #[inline(always)]
+    fn both(self) -> [f64; 2] {
+        self.0
+    }
 }
 
 /// The largest order [`simulate`] takes: five pairs of rows.
@@ -95,9 +103,11 @@ pub(crate) const MAX_ORDER: usize = 10;
 /// [`Discrete::run`], with every bit of the scalar loops' trace, for orders 2 to [`MAX_ORDER`] with
 /// consistent lengths; `None` for anything else.
 ///
-/// A step is one pass over the state: term j of every row of Φ and of the five output rows, in pairs
-/// (rows 0–1, …, 8–9 of Φ; outputs 0–1, 2–3 and 4). The rows and outputs start from −0.0, as in
-/// `Iterator::sum`, and the next state adds Γ·v to its row, as the scalar loops do.
+/// A step is one pass over the state: term j of every row of Φ but the road's and of the five output
+/// rows, in pairs (rows 0–1, 2–3, …; outputs 0–1, 2–3 and 4). The rows and outputs start from −0.0,
+/// as in `Iterator::sum`, and the next state adds Γ·v to its row, as the scalar loops do. The road's
+/// row (the last) is not computed: the next road sample replaces it, as in the scalar loops. Orders up
+/// to 5 (the passive and LQR loops) take two pairs of state rows, the others five.
 pub(crate) fn simulate(d: &Discrete, zr: &[f64]) -> Option<Trace> {
     let n = d.n;
     if !(2..=MAX_ORDER).contains(&n)
@@ -107,6 +117,17 @@ pub(crate) fn simulate(d: &Discrete, zr: &[f64]) -> Option<Trace> {
     {
         return None;
     }
+    Some(match n {
+        ..=5 => simulate_in::<2>(d, zr),
+        _ => simulate_in::<5>(d, zr),
+    })
+}
+
+#[allow(clippy::needless_range_loop)] // indexed: an iterator's `next` is a call at opt-level "z"
+/// [`simulate`] with `P` pairs of state rows (rows 0 … 2P − 1, which must hold rows 0 … n − 2), then
+/// the outputs' three pairs: eight pairs at most.
+fn simulate_in<const P: usize>(d: &Discrete, zr: &[f64]) -> Trace {
+    let n = d.n;
     // Column j of Φ's pairs of rows, then of the outputs' (the sixth output row is zero).
     let entry = |m: &[f64], rows: usize, i: usize, j: usize| match i < rows {
         true => m[i * n + j],
@@ -114,11 +135,11 @@ pub(crate) fn simulate(d: &Discrete, zr: &[f64]) -> Option<Trace> {
     };
     let mut cols = [[F2::splat(0.0); 8]; MAX_ORDER];
     for (j, col) in cols.iter_mut().enumerate().take(n) {
-        for (p, pair) in col.iter_mut().enumerate() {
-            *pair = match p < 5 {
+        for (p, pair) in col.iter_mut().enumerate().take(P + 3) {
+            *pair = match p < P {
                 true => F2::new(entry(&d.phi, n, 2 * p, j), entry(&d.phi, n, 2 * p + 1, j)),
                 false => {
-                    let q = 2 * (p - 5);
+                    let q = 2 * (p - P);
                     F2::new(entry(&d.c, 5, q, j), entry(&d.c, 5, q + 1, j))
                 }
             };
@@ -143,7 +164,8 @@ pub(crate) fn simulate(d: &Discrete, zr: &[f64]) -> Option<Trace> {
             &mut o4[..len],
         );
         for k in 0..len {
-            // Written out: at opt-level "z" a loop over the eight pairs stays a loop.
+            // Written out: at opt-level "z" a loop over the pairs stays a loop. The pairs beyond
+            // P + 3 are left out when the function is compiled for its P.
             let mut a = [F2::splat(-0.0); 8];
             for j in 0..n {
                 // Indexed: slicing an array is a call at opt-level "z".
@@ -153,46 +175,54 @@ pub(crate) fn simulate(d: &Discrete, zr: &[f64]) -> Option<Trace> {
                 a[2] = a[2].add(c[2].mul(xj));
                 a[3] = a[3].add(c[3].mul(xj));
                 a[4] = a[4].add(c[4].mul(xj));
-                a[5] = a[5].add(c[5].mul(xj));
-                a[6] = a[6].add(c[6].mul(xj));
-                a[7] = a[7].add(c[7].mul(xj));
+                if P + 3 > 5 {
+                    a[5] = a[5].add(c[5].mul(xj));
+                    a[6] = a[6].add(c[6].mul(xj));
+                    a[7] = a[7].add(c[7].mul(xj));
+                }
             }
-            o0[k] = a[5].lo();
-            o1[k] = a[5].hi();
-            o2[k] = a[6].lo();
-            o3[k] = a[6].hi();
-            o4[k] = a[7].lo();
+            o0[k] = a[P].lo();
+            o1[k] = a[P].hi();
+            o2[k] = a[P + 1].lo();
+            o3[k] = a[P + 1].hi();
+            o4[k] = a[P + 2].lo();
             let Some(&z_next) = zr.get(k + 1) else {
                 break;
             };
-            let rest = at_rest(&x[..n - 1], zr[k], z_next);
+            // `at_rest` and `flush` on x[..n − 1], written over indices: slicing the array is a
+            // call at opt-level "z", and its result comes back through memory.
+            let mut rest = zr[k] == 0.0 && z_next == 0.0;
+            if rest {
+                for i in 0..n - 1 {
+                    // A NaN is not at rest.
+                    if x[i].abs() < REST_BELOW {
+                        continue;
+                    }
+                    rest = false;
+                    break;
+                }
+            }
             let v = F2::splat((z_next - zr[k]) * inv_dt);
-            let next = [
-                a[0].add(g[0].mul(v)),
-                a[1].add(g[1].mul(v)),
-                a[2].add(g[2].mul(v)),
-                a[3].add(g[3].mul(v)),
-                a[4].add(g[4].mul(v)),
-            ];
-            x = [
-                next[0].lo(),
-                next[0].hi(),
-                next[1].lo(),
-                next[1].hi(),
-                next[2].lo(),
-                next[2].hi(),
-                next[3].lo(),
-                next[3].hi(),
-                next[4].lo(),
-                next[4].hi(),
-            ];
-            flush(&mut x[..n - 1], rest);
+            // Written out, as the terms above.
+            let next = |p: usize| a[p].add(g[p].mul(v));
+            [x[0], x[1]] = next(0).both();
+            [x[2], x[3]] = next(1).both();
+            if P > 2 {
+                [x[4], x[5]] = next(2).both();
+                [x[6], x[7]] = next(3).both();
+                [x[8], x[9]] = next(4).both();
+            }
+            for i in 0..n - 1 {
+                if rest || x[i].abs() < TINY {
+                    x[i] = 0.0;
+                }
+            }
             x[n - 1] = z_next;
         }
     }
-    Some(Trace {
+    Trace {
         signals: [o0, o1, o2, o3, o4],
-    })
+    }
 }
 
 /// The Wk filter's cascade ([`crate::core::comfort::cascade`], with its arguments) in pairs of rows:
