@@ -3,6 +3,8 @@
 //! the keyboard: arrow keys over the view tabs (an ARIA tablist) and Shift+arrow for coarse slider
 //! steps.
 
+use std::cell::Cell;
+
 use wasm_bindgen::JsCast;
 use web_sys::{Element, Event, HtmlElement, HtmlInputElement, KeyboardEvent};
 
@@ -17,8 +19,20 @@ fn html() -> Option<Element> {
     dom::document().ok()?.document_element()
 }
 
+thread_local! {
+    /// Projector mode as [`set_present`] last set it: every chart's draw asks (its style), and asking
+    /// the document is four calls into the browser.
+    static PRESENT: Cell<Option<bool>> = const { Cell::new(None) };
+}
+
 /// Whether projector mode is on.
 pub(super) fn is_present() -> bool {
+    PRESENT.with(Cell::get).unwrap_or_else(class_present)
+}
+
+/// Whether `<html>` has the `present` class (mounting reads it: the page's start sets it from a
+/// link).
+pub(super) fn class_present() -> bool {
     html().is_some_and(|h| h.class_list().contains("present"))
 }
 
@@ -33,6 +47,7 @@ pub(super) fn chart_scale() -> f64 {
 
 /// Switches projector mode on or off.
 pub(super) fn set_present(root: &Element, on: bool) {
+    PRESENT.with(|p| p.set(Some(on)));
     if let Some(h) = html() {
         let _ = if on {
             h.class_list().add_1("present")
