@@ -203,14 +203,13 @@ fn simulate_in<const P: usize>(d: &Discrete, zr: &[f64]) -> Trace {
                 }
             }
             let v = F2::splat((z_next - zr[k]) * inv_dt);
-            // Written out, as the terms above.
-            let next = |p: usize| a[p].add(g[p].mul(v));
-            [x[0], x[1]] = next(0).both();
-            [x[2], x[3]] = next(1).both();
+            // Written out, as the terms above (at opt-level "z" a closure is a call).
+            [x[0], x[1]] = a[0].add(g[0].mul(v)).both();
+            [x[2], x[3]] = a[1].add(g[1].mul(v)).both();
             if P > 2 {
-                [x[4], x[5]] = next(2).both();
-                [x[6], x[7]] = next(3).both();
-                [x[8], x[9]] = next(4).both();
+                [x[4], x[5]] = a[2].add(g[2].mul(v)).both();
+                [x[6], x[7]] = a[3].add(g[3].mul(v)).both();
+                [x[8], x[9]] = a[4].add(g[4].mul(v)).both();
             }
             for i in 0..n - 1 {
                 if rest || x[i].abs() < TINY {
