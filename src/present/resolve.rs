@@ -23,7 +23,8 @@ pub enum Resolution<T> {
 pub struct Resolved<T> {
     pub resolution: Resolution<T>,
     pub errors: Vec<FieldError>,
-    /// The values not dropped: those the scenario run (or found unchanged) holds.
+    /// The values not dropped: those applied to the scenario run (or found unchanged). It holds them
+    /// all but the noise's settings while its noise is off ([`controls::reads::Reads::touch`]).
     pub kept: Vec<(String, Raw)>,
 }
 

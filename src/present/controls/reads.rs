@@ -57,10 +57,16 @@ impl Reads {
         }
     }
 
-    /// An event touched control `path` (a slider and its number box share it): read it again.
+    /// An event touched control `path` (a slider and its number box share it): read it again. The
+    /// noise's switch also makes its settings pending: while the noise is off the scenario holds none
+    /// of them (it has no noise), so switching it on applies them again, as the boxes show them.
     pub fn touch(&mut self, path: &str) {
-        for s in self.slots.iter_mut().filter(|s| s.path == path) {
-            s.stale = true;
+        for s in &mut self.slots {
+            if s.path == path {
+                s.stale = true;
+            } else if path == "noise" && s.path.starts_with("noise.") {
+                s.applied = false;
+            }
         }
     }
 
@@ -227,6 +233,60 @@ mod tests {
         r.settle(&values);
         assert_eq!(r.pending().0.len(), 1);
         assert_eq!(r.stale().collect::<Vec<_>>(), [0]);
+    }
+
+    /// The page's update, natively: the pending values resolved on `base` (every run succeeds), and
+    /// the kept ones settled.
+    fn update(
+        r: &mut Reads,
+        base: &crate::core::scenario::Scenario,
+    ) -> crate::core::scenario::Scenario {
+        let (values, _) = r.pending();
+        let out = crate::present::resolve::resolve(
+            base,
+            values,
+            Vec::new(),
+            None,
+            |c| c == base,
+            |_| Ok(()),
+        );
+        r.settle(&out.kept);
+        match out.resolution {
+            crate::present::resolve::Resolution::Ran { scenario, .. } => *scenario,
+            _ => base.clone(),
+        }
+    }
+
+    #[test]
+    fn the_noise_switched_off_and_on_again_takes_the_settings_its_boxes_show() {
+        // Noise on at a power of 1e-4; off; the power moved while off; on again: the scenario has
+        // the power the box shows, not the default's (the scenario held no noise in between).
+        let mut r = Reads::new(["noise", "noise.power"]);
+        let mut s = crate::core::scenario::Scenario::default();
+        r.record(0, Read::Value(Raw::Bool(true)));
+        r.record(1, num(1e-4));
+        s = update(&mut r, &s);
+        assert_eq!(s.noise.map(|n| n.power), Some(1e-4));
+        r.touch("noise");
+        r.record(0, Read::Value(Raw::Bool(false)));
+        s = update(&mut r, &s);
+        assert!(s.noise.is_none());
+        r.touch("noise.power");
+        r.record(1, num(3e-4));
+        s = update(&mut r, &s);
+        assert!(s.noise.is_none());
+        r.touch("noise");
+        r.record(0, Read::Value(Raw::Bool(true)));
+        s = update(&mut r, &s);
+        assert_eq!(s.noise.map(|n| n.power), Some(3e-4));
+        // And back on without a move while off.
+        r.touch("noise");
+        r.record(0, Read::Value(Raw::Bool(false)));
+        s = update(&mut r, &s);
+        r.touch("noise");
+        r.record(0, Read::Value(Raw::Bool(true)));
+        s = update(&mut r, &s);
+        assert_eq!(s.noise.map(|n| n.power), Some(3e-4));
     }
 
     #[test]
