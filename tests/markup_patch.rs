@@ -398,6 +398,37 @@ fn void_and_self_closing_elements_and_nesting_scan() {
 }
 
 #[test]
+fn a_text_after_an_element_is_the_node_after_it() {
+    // Each element ends just past its closing tag's `>` (or its own, for a void or self-closing
+    // one): the text after it is the next node, by its place among all the nodes.
+    for (old, new, want) in [
+        ("<b>x</b>t", "<b>x</b>u", Patch::Text(vec![], 1, "u")),
+        (
+            "<p><b>x</b>t<br>v</p>",
+            "<p><b>x</b>t<br>w</p>",
+            Patch::Text(vec![0], 3, "w"),
+        ),
+        (
+            "<i><b x=\"1\"/>s</i>",
+            "<i><b x=\"1\"/>r</i>",
+            Patch::Text(vec![0], 1, "r"),
+        ),
+        (
+            "<i><b></b>s</i>",
+            "<i><b></b>r</i>",
+            Patch::Text(vec![0], 1, "r"),
+        ),
+        (
+            "<td b='>'>1</td>2",
+            "<td b='>'>1</td>3",
+            Patch::Text(vec![], 1, "3"),
+        ),
+    ] {
+        assert_eq!(patches(old, new, 3), vec![want], "{old}");
+    }
+}
+
+#[test]
 fn markup_that_does_not_scan_is_replaced_whole() {
     for (old, new) in [
         ("<b>x", "<b>y"),
@@ -437,4 +468,76 @@ fn markup_that_does_not_scan_is_replaced_whole() {
     // A path that leads nowhere, or a text patch to an element.
     assert_eq!(apply("<b>x</b>", &[Patch::Outer(vec![3], "<i></i>")]), None);
     assert_eq!(apply("<b>x</b>", &[Patch::Text(vec![], 0, "y")]), None);
+}
+
+#[test]
+fn random_markup_well_formed_or_not_patches_to_the_new_markup() {
+    // Elements (opening and closing tag), void and self-closing tags, texts, a character
+    // reference, quoted values holding `<`, `>` and quotes; and the broken pieces.
+    const ELEMENTS: [(&str, &str); 4] = [
+        ("<b>", "</b>"),
+        ("<i x=\"1\">", "</i>"),
+        ("<td a=\"x\" b='>'>", "</td>"),
+        ("<p title=\"a<b\">", "</p>"),
+    ];
+    const LEAVES: [&str; 6] = ["<br>", "<rect w=\"1\"/>", "t", "u", "12.5", "&amp;"];
+    const BROKEN: [&str; 8] = ["<1>", "</", "<", ">", "\"", "'", "</b>", "<b>"];
+    let mut x = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = |n: usize| {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x % n as u64) as usize
+    };
+    let mut below = 0;
+    for case in 0..3000 {
+        // A random tree of elements and leaves.
+        let mut old = String::new();
+        let mut open = Vec::new();
+        for _ in 0..next(40) {
+            match next(4) {
+                0 => {
+                    let (start, end) = ELEMENTS[next(ELEMENTS.len())];
+                    old.push_str(start);
+                    open.push(end);
+                }
+                1 if !open.is_empty() => old.push_str(open.pop().unwrap_or_default()),
+                _ => old.push_str(LEAVES[next(LEAVES.len())]),
+            }
+        }
+        while let Some(end) = open.pop() {
+            old.push_str(end);
+        }
+        // An edit: a leaf or a broken piece put in, a value or a number changed, an element's
+        // closing tag dropped.
+        let at = old
+            .char_indices()
+            .map(|(i, _)| i)
+            .nth(next(old.chars().count() + 1));
+        let at = at.unwrap_or(old.len());
+        let new = match case % 4 {
+            0 => format!("{}{}{}", &old[..at], LEAVES[next(LEAVES.len())], &old[at..]),
+            1 => format!("{}{}{}", &old[..at], BROKEN[next(BROKEN.len())], &old[at..]),
+            2 => old.replacen('1', "2", 1 + next(3)),
+            _ => old.replacen(ELEMENTS[next(ELEMENTS.len())].1, "", 1),
+        };
+        // The old markup broken too, now and then.
+        let old = match case % 7 {
+            0 => format!("{old}{}", BROKEN[next(BROKEN.len())]),
+            _ => old,
+        };
+        for depth in 0..5 {
+            let p = patches(&old, &new, depth);
+            assert_eq!(
+                apply(&old, &p).as_deref(),
+                Some(new.as_str()),
+                "{old:?} → {new:?} at depth {depth}: {p:?}"
+            );
+            below +=
+                usize::from(!matches!(p.as_slice(), [Patch::Inner(path, _)] if path.is_empty()));
+        }
+        assert!(patches(&old, &old, 4).is_empty());
+    }
+    // Many of the cases are patched below the container, not only replaced whole.
+    assert!(below > 3000, "{below}");
 }

@@ -77,31 +77,32 @@ fn tag_end(s: &str, from: usize) -> Option<(usize, bool)> {
     // The first `>` outside a quoted attribute value, by bytes: the three characters sought are ASCII,
     // and no other character's UTF-8 holds their bytes.
     let bytes = s.as_bytes();
-    let mut quote = None;
     let mut k = from;
     let close = loop {
-        let b = *bytes.get(k)?;
-        match quote {
-            Some(q) if b == q => quote = None,
-            Some(_) => {}
-            None if b == b'"' || b == b'\'' => quote = Some(b),
-            None if b == b'>' => break k,
-            None => {}
+        let p = k + bytes
+            .get(k..)?
+            .iter()
+            .position(|&b| b == b'>' || b == b'"' || b == b'\'')?;
+        match bytes[p] {
+            b'>' => break p,
+            // A quoted value: on past the same quote.
+            quote => k = next(s, p + 1, quote)? + 1,
         }
-        k += 1;
     };
-    let end = close + 1;
-    let tag = &s[from + 1..end - 1];
+    // By bytes too: the name ends at an ASCII space or `/`, and is ASCII letters and digits.
+    let tag = &bytes[from + 1..close];
     let name_len = tag
-        .find(|c: char| c.is_ascii_whitespace() || c == '/')
+        .iter()
+        .position(|&b| b.is_ascii_whitespace() || b == b'/')
         .unwrap_or(tag.len());
     let name = &tag[..name_len];
-    if !name.starts_with(|c: char| c.is_ascii_alphabetic())
-        || !name.bytes().all(|b| b.is_ascii_alphanumeric())
+    if !name.first().is_some_and(u8::is_ascii_alphabetic)
+        || !name.iter().all(u8::is_ascii_alphanumeric)
     {
         return None;
     }
-    Some((end, tag.ends_with('/') || VOID.contains(&name)))
+    let void = VOID.iter().any(|v| v.as_bytes() == name);
+    Some((close + 1, tag.ends_with(b"/") || void))
 }
 
 /// One node of a list of siblings: an element, or the text between two elements (never empty).
@@ -111,52 +112,88 @@ enum Node<'a> {
     Text(&'a str),
 }
 
-/// The sibling nodes `s` consists of; `None` if the markup does not scan.
-fn nodes(s: &str) -> Option<Vec<Node<'_>>> {
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < s.len() {
-        let at = &s.as_bytes()[i..];
-        if at[0] != b'<' {
-            let end = s[i..].find('<').map_or(s.len(), |k| i + k);
-            out.push(Node::Text(&s[i..end]));
-            i = end;
-            continue;
-        }
-        if at.starts_with(b"</") {
+/// Where the tags and elements of some markup end, found in one pass: for the `<` of each opening
+/// tag, at its byte offset, the offsets of the tag's end and of the `</` that closes the element
+/// (0 for one that closes itself). Comparing markup level by level reads these, rather than
+/// scanning each element's content again at every level (a third of a panel's time in the page).
+struct Ends<'a> {
+    markup: &'a str,
+    /// By byte offset: (the opening tag's end, its element's closing tag's start, or 0 if it closes
+    /// itself); (0, 0) elsewhere.
+    at: Vec<(u32, u32)>,
+}
+
+impl<'a> Ends<'a> {
+    /// `None` if the markup does not scan: a tag that does not end or is no tag, a closing tag
+    /// without an element to close, or an element left open. (A list of sibling nodes scans, in
+    /// [`nodes`], exactly where its markup does.)
+    fn of(markup: &'a str) -> Option<Ends<'a>> {
+        if markup.len() >= u32::MAX as usize {
             return None;
         }
-        let (open_end, closed) = tag_end(s, i)?;
-        // The matching closing tag (its start and end; none for an element that closes itself):
-        // count the elements opened and closed in between.
-        let (mut depth, mut k) = (1usize, open_end);
-        let close = if closed {
-            (open_end, open_end)
-        } else {
-            loop {
-                let p = k + s[k..].find('<')?;
-                if s.as_bytes()[p..].starts_with(b"</") {
-                    let q = p + s[p..].find('>')? + 1;
-                    depth -= 1;
-                    if depth == 0 {
-                        break (p, q);
-                    }
-                    k = q;
-                } else {
-                    let (q, closed) = tag_end(s, p)?;
-                    depth += usize::from(!closed);
-                    k = q;
+        let mut at = vec![(0, 0); markup.len()];
+        // One more than the offset of the innermost element open (0 for none). Until it closes, an
+        // element's second value holds this for the element around it.
+        let mut open: usize = 0;
+        let mut k = 0;
+        while let Some(p) = next(markup, k, b'<') {
+            if markup.as_bytes().get(p + 1) == Some(&b'/') {
+                let o = open.checked_sub(1)?;
+                open = at[o].1 as usize;
+                at[o].1 = p as u32;
+                k = next(markup, p, b'>')? + 1;
+            } else {
+                let (q, closed) = tag_end(markup, p)?;
+                at[p].0 = q as u32;
+                if !closed {
+                    at[p].1 = open as u32;
+                    open = p + 1;
                 }
+                k = q;
             }
-        };
-        out.push(Node::Element(Element {
-            open: &s[i..open_end],
-            inner: &s[open_end..close.0],
-            whole: &s[i..close.1],
-        }));
-        i = close.1;
+        }
+        (open == 0).then_some(Ends { markup, at })
     }
-    Some(out)
+
+    /// The sibling nodes `s` (a part of the markup that starts at a node) consists of.
+    fn nodes(&self, s: &'a str) -> Option<Vec<Node<'a>>> {
+        let base = (s.as_ptr() as usize).wrapping_sub(self.markup.as_ptr() as usize);
+        let mut out = Vec::new();
+        let mut i = 0;
+        while i < s.len() {
+            if s.as_bytes()[i] != b'<' {
+                let end = next(s, i, b'<').unwrap_or(s.len());
+                out.push(Node::Text(&s[i..end]));
+                i = end;
+                continue;
+            }
+            // The opening tag's end (none at a closing tag), and the start and end of the tag
+            // that closes the element (the opening tag's end for one that closes itself).
+            let (open_end, close) = *self.at.get(base + i)?;
+            let open_end = (open_end as usize).checked_sub(base).filter(|&e| e > i)?;
+            let (close, end) = match close as usize {
+                0 => (open_end, open_end),
+                c => (c - base, next(self.markup, c, b'>')? + 1 - base),
+            };
+            out.push(Node::Element(Element {
+                open: &s[i..open_end],
+                inner: &s[open_end..close],
+                whole: &s[i..end],
+            }));
+            i = end;
+        }
+        Some(out)
+    }
+}
+
+/// The offset of the first byte `b` (ASCII) in `s` from offset `from` on.
+fn next(s: &str, from: usize, b: u8) -> Option<usize> {
+    Some(from + s.as_bytes().get(from..)?.iter().position(|&c| c == b)?)
+}
+
+/// The sibling nodes `s` consists of; `None` if the markup does not scan.
+fn nodes(s: &str) -> Option<Vec<Node<'_>>> {
+    Ends::of(s)?.nodes(s)
 }
 
 /// The `i`-th element among `s`'s sibling nodes.
@@ -237,11 +274,18 @@ pub const PANEL_DEPTH: usize = 6;
 /// elements (0: replace the container's content whenever it differs).
 pub fn patches<'a>(old: &'a str, new: &'a str, depth: usize) -> Vec<Patch<'a>> {
     let mut out = Vec::new();
-    diff(old, new, depth, &mut Vec::new(), &mut out);
+    // Markup that does not scan has its container's content replaced (in `diff`, its nodes are
+    // none).
+    let ends = Ends::of(old).zip(Ends::of(new));
+    diff(ends.as_ref(), old, new, depth, &mut Vec::new(), &mut out);
     out
 }
 
+/// The ends of the old and the new markup, if both scan.
+type Both<'e, 'a> = Option<&'e (Ends<'a>, Ends<'a>)>;
+
 fn diff<'a>(
+    ends: Both<'_, 'a>,
     old: &'a str,
     new: &'a str,
     depth: usize,
@@ -254,7 +298,10 @@ fn diff<'a>(
     // Two lists of the same kinds of node, each text that differs plain: else (found on the way, so
     // what was pushed for this level is taken back) the content is replaced.
     let start = out.len();
-    let same = match (depth > 0).then(|| nodes(old).zip(nodes(new))).flatten() {
+    let lists = ends
+        .filter(|_| depth > 0)
+        .and_then(|(a, b)| a.nodes(old).zip(b.nodes(new)));
+    let same = match lists {
         Some((a, b)) if a.len() == b.len() => {
             let mut element = 0;
             a.iter().zip(&b).enumerate().all(|(k, pair)| match pair {
@@ -267,7 +314,7 @@ fn diff<'a>(
                 (Node::Element(x), Node::Element(y)) => {
                     if x.whole != y.whole {
                         path.push(element);
-                        diff_element(x, y, depth, path, out);
+                        diff_element(ends, x, y, depth, path, out);
                         path.pop();
                     }
                     element += 1;
@@ -292,6 +339,7 @@ fn here(path: &[usize]) -> Vec<usize> {
 
 /// The patches that turn element `x` into `y` (at `path`, which ends with the element's index).
 fn diff_element<'a>(
+    ends: Both<'_, 'a>,
     x: &Element<'a>,
     y: &Element<'a>,
     depth: usize,
@@ -313,7 +361,7 @@ fn diff_element<'a>(
             for (name, value) in changes {
                 out.push(Patch::Attribute(here(path), name, value));
             }
-            diff(x.inner, y.inner, depth - 1, path, out);
+            diff(ends, x.inner, y.inner, depth - 1, path, out);
         }
         _ => out.push(Patch::Outer(here(path), y.whole)),
     }

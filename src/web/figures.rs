@@ -11,7 +11,6 @@ use web_sys::{Element, Node};
 use super::dom::query;
 use crate::core::analysis::Analysis;
 use crate::present::chart_ids::CanvasId;
-use crate::present::chart_key::Fingerprint;
 use crate::present::element_ids::ElementId;
 use crate::present::markup_patch::{self, Patch};
 use crate::present::{benchmarks, chart_summary, cost_panel, figures, hardware_figures};
@@ -42,41 +41,37 @@ pub fn render(root: &Element, a: &Analysis, tuned: Option<f64>) {
 }
 
 thread_local! {
-    /// The key and the markup each figures element holds, as set by [`set_html`] (by its place in
-    /// [`render`]'s list).
-    static SHOWN: RefCell<[(String, String); PANELS]> =
-        const { RefCell::new([const { (String::new(), String::new()) }; PANELS]) };
+    /// Per figures element, by its place in [`render`]'s list: the element [`set_html`] last set
+    /// and the markup it set there.
+    static SHOWN: RefCell<[Option<(Element, String)>; PANELS]> =
+        const { RefCell::new([const { None }; PANELS]) };
 }
 
 /// How many figures elements [`render`] fills.
 const PANELS: usize = 7;
 
-/// Sets `e`'s content to `html`: nothing if it holds that markup already (its key is kept in the
-/// element's `data-html-key`), else only the elements that changed since this function last set it
-/// ([`markup_patch`]) if that is worth it, else all of it.
+/// Sets `e`'s content to `html`: nothing if this function set that markup there last, else only
+/// the elements that changed since ([`markup_patch`]) if that is worth it, else all of it. (Only
+/// this function writes these elements; another element, as after a new mount, is set whole.)
 fn set_html(e: &Element, slot: usize, html: &str) {
-    let key = format!("{:016x}", Fingerprint::default().text(html).finish());
-    let current = e.get_attribute("data-html-key");
-    if current.as_deref() == Some(key.as_str()) {
-        return;
-    }
     SHOWN.with(|shown| {
         let mut shown = shown.borrow_mut();
-        let patched = shown
-            .get(slot)
-            .filter(|(k, _)| current.as_deref() == Some(k.as_str()))
-            .is_some_and(|(_, old)| {
-                let p = markup_patch::patches(old, html, markup_patch::PANEL_DEPTH);
-                markup_patch::worth_patching(&p, html) && patch(e, &p)
-            });
+        let Some(last) = shown.get_mut(slot) else {
+            return e.set_inner_html(html);
+        };
+        let old = last.as_ref().filter(|(at, _)| at == e).map(|(_, old)| old);
+        if old.is_some_and(|old| old == html) {
+            return;
+        }
+        let patched = old.is_some_and(|old| {
+            let p = markup_patch::patches(old, html, markup_patch::PANEL_DEPTH);
+            markup_patch::worth_patching(&p, html) && patch(e, &p)
+        });
         if !patched {
             e.set_inner_html(html);
         }
-        if let Some(s) = shown.get_mut(slot) {
-            *s = (key.clone(), html.to_string());
-        }
+        *last = Some((e.clone(), html.to_string()));
     });
-    let _ = e.set_attribute("data-html-key", &key);
 }
 
 /// Applies `patches` under `e`; false if a path leads nowhere or a text patch finds no text (the
