@@ -474,13 +474,23 @@ fn markup_that_does_not_scan_is_replaced_whole() {
 fn random_markup_well_formed_or_not_patches_to_the_new_markup() {
     // Elements (opening and closing tag), void and self-closing tags, texts, a character
     // reference, quoted values holding `<`, `>` and quotes; and the broken pieces.
-    const ELEMENTS: [(&str, &str); 4] = [
+    const ELEMENTS: [(&str, &str); 5] = [
         ("<b>", "</b>"),
         ("<i x=\"1\">", "</i>"),
         ("<td a=\"x\" b='>'>", "</td>"),
         ("<p title=\"a<b\">", "</p>"),
+        ("<span title=\"é>\">", "</span>"),
     ];
-    const LEAVES: [&str; 6] = ["<br>", "<rect w=\"1\"/>", "t", "u", "12.5", "&amp;"];
+    const LEAVES: [&str; 8] = [
+        "<br>",
+        "<rect w=\"1\"/>",
+        "t",
+        "u",
+        "12.5",
+        "&amp;",
+        "é",
+        "日本",
+    ];
     const BROKEN: [&str; 8] = ["<1>", "</", "<", ">", "\"", "'", "</b>", "<b>"];
     let mut x = 0x9e37_79b9_7f4a_7c15u64;
     let mut next = |n: usize| {
@@ -521,6 +531,13 @@ fn random_markup_well_formed_or_not_patches_to_the_new_markup() {
             2 => old.replacen('1', "2", 1 + next(3)),
             _ => old.replacen(ELEMENTS[next(ELEMENTS.len())].1, "", 1),
         };
+        // Whole pieces: a leaf put in between tags, or a value changed.
+        let tidy = case % 7 != 0
+            && match case % 4 {
+                0 => at_a_boundary(&old, at),
+                2 => true,
+                _ => false,
+            };
         // The old markup broken too, now and then.
         let old = match case % 7 {
             0 => format!("{old}{}", BROKEN[next(BROKEN.len())]),
@@ -533,6 +550,22 @@ fn random_markup_well_formed_or_not_patches_to_the_new_markup() {
                 Some(new.as_str()),
                 "{old:?} → {new:?} at depth {depth}: {p:?}"
             );
+            // Between markup built of whole pieces, each patch carries whole nodes, by a count of
+            // the tags apart from the crate's scan: a text holds no tag's `<` or `>`, and markup
+            // set is one element or a list of nodes, each closed.
+            if tidy {
+                for q in &p {
+                    let whole = match q {
+                        Patch::Text(_, _, text) => !text.contains(['<', '>']),
+                        Patch::Outer(_, html) => {
+                            html.starts_with('<') && html.ends_with('>') && balanced(html)
+                        }
+                        Patch::Inner(_, html) => balanced(html),
+                        Patch::Attribute(..) => true,
+                    };
+                    assert!(whole, "{old:?} → {new:?} at depth {depth}: {q:?}");
+                }
+            }
             below +=
                 usize::from(!matches!(p.as_slice(), [Patch::Inner(path, _)] if path.is_empty()));
         }
@@ -540,4 +573,49 @@ fn random_markup_well_formed_or_not_patches_to_the_new_markup() {
     }
     // Many of the cases are patched below the container, not only replaced whole.
     assert!(below > 3000, "{below}");
+}
+
+/// Whether offset `at` of `markup` is outside every tag (so that an edit there leaves the tags
+/// whole): a count of the `<` and `>` before it, which the random markup holds only in tags and
+/// in the quoted values `'>'`, `"a<b"` and `"é>"`.
+fn at_a_boundary(markup: &str, at: usize) -> bool {
+    let before = markup[..at]
+        .replace("'>'", "")
+        .replace("\"a<b\"", "")
+        .replace("\"é>\"", "");
+    before.matches('<').count() == before.matches('>').count()
+}
+
+/// Whether `html` is a list of nodes whose elements all close, counted tag by tag: a tag ends at
+/// the first `>` outside quotes, a closing tag closes the last element open, and `<br>` and a tag
+/// ending `/>` close themselves.
+fn balanced(html: &str) -> bool {
+    let mut open = 0usize;
+    let mut rest = html;
+    while let Some(lt) = rest.find('<') {
+        rest = &rest[lt + 1..];
+        let mut quote = None;
+        let Some(end) = rest.char_indices().find_map(|(i, c)| {
+            match (quote, c) {
+                (None, '"' | '\'') => quote = Some(c),
+                (Some(q), c) if c == q => quote = None,
+                (None, '>') => return Some(i),
+                _ => {}
+            }
+            None
+        }) else {
+            return false;
+        };
+        let tag = &rest[..end];
+        rest = &rest[end + 1..];
+        if let Some(_name) = tag.strip_prefix('/') {
+            let Some(o) = open.checked_sub(1) else {
+                return false;
+            };
+            open = o;
+        } else if !(tag == "br" || tag.ends_with('/')) {
+            open += 1;
+        }
+    }
+    open == 0 && !rest.contains('>')
 }

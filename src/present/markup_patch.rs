@@ -125,8 +125,8 @@ struct Ends<'a> {
 
 impl<'a> Ends<'a> {
     /// `None` if the markup does not scan: a tag that does not end or is no tag, a closing tag
-    /// without an element to close, or an element left open. (A list of sibling nodes scans, in
-    /// [`nodes`], exactly where its markup does.)
+    /// without an element to close, or an element left open; and for markup of 4 GiB or more.
+    /// (Below that, a list of sibling nodes scans, in [`nodes`], exactly where its markup does.)
     fn of(markup: &'a str) -> Option<Ends<'a>> {
         if markup.len() >= u32::MAX as usize {
             return None;
@@ -155,7 +155,8 @@ impl<'a> Ends<'a> {
         (open == 0).then_some(Ends { markup, at })
     }
 
-    /// The sibling nodes `s` (a part of the markup that starts at a node) consists of.
+    /// The sibling nodes `s` (a part of the markup that starts at a node) consists of; `None` for
+    /// a string that is no part of it.
     fn nodes(&self, s: &'a str) -> Option<Vec<Node<'a>>> {
         let base = (s.as_ptr() as usize).wrapping_sub(self.markup.as_ptr() as usize);
         let mut out = Vec::new();
@@ -169,7 +170,7 @@ impl<'a> Ends<'a> {
             }
             // The opening tag's end (none at a closing tag), and the start and end of the tag
             // that closes the element (the opening tag's end for one that closes itself).
-            let (open_end, close) = *self.at.get(base + i)?;
+            let (open_end, close) = *self.at.get(base.wrapping_add(i))?;
             let open_end = (open_end as usize).checked_sub(base).filter(|&e| e > i)?;
             let (close, end) = match close as usize {
                 0 => (open_end, open_end),
