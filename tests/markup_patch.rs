@@ -3,7 +3,9 @@
 //! moves; and they replace only what changed.
 
 use sprung::core::scenario::Preset;
-use sprung::present::markup_patch::{apply, patches, plain, worth_patching, Patch, PANEL_DEPTH};
+use sprung::present::markup_patch::{
+    apply, encode, patches, plain, worth_patching, Patch, PANEL_DEPTH,
+};
 use sprung::present::{benchmarks, cost_panel, figures, hardware_figures};
 use sprung::{Analysis, Scenario};
 
@@ -20,8 +22,60 @@ fn panels(a: &Analysis) -> Vec<String> {
     ]
 }
 
+/// A patch as numbers and owned strings: its kind (0 inner, 1 outer, 2 attribute, 3 text), its path,
+/// a text's node index and its strings.
+type Wire = (u32, Vec<usize>, Option<usize>, Vec<String>);
+
+fn wire(p: &Patch<'_>) -> Wire {
+    let path = p.path().to_vec();
+    match p {
+        Patch::Inner(_, html) => (0, path, None, vec![html.to_string()]),
+        Patch::Outer(_, html) => (1, path, None, vec![html.to_string()]),
+        Patch::Attribute(_, name, value) => {
+            (2, path, None, vec![name.to_string(), value.to_string()])
+        }
+        Patch::Text(_, k, text) => (3, path, Some(*k), vec![text.to_string()]),
+    }
+}
+
+/// What `sprungPatch` in `www/boot.js` reads of `encode`'s numbers and text, step by step as it does:
+/// the strings sliced in UTF-16 units, as JavaScript's `slice`.
+fn decode(ops: &[u32], text: &str) -> Vec<Wire> {
+    let units: Vec<u16> = text.encode_utf16().collect();
+    let (mut i, mut at, mut out) = (0, 0, Vec::new());
+    let mut take = |i: &mut usize| {
+        let n = ops[*i] as usize;
+        *i += 1;
+        at += n;
+        String::from_utf16(&units[at - n..at]).expect("whole characters")
+    };
+    while i < ops.len() {
+        let kind = ops[i];
+        let n = ops[i + 1] as usize;
+        let path = ops[i + 2..i + 2 + n].iter().map(|&v| v as usize).collect();
+        i += 2 + n;
+        let k = (kind == 3).then(|| {
+            i += 1;
+            ops[i - 1] as usize
+        });
+        let strings = (0..1 + usize::from(kind == 2))
+            .map(|_| take(&mut i))
+            .collect();
+        out.push((kind, path, k, strings));
+    }
+    assert_eq!(at, units.len(), "every unit of the text read");
+    out
+}
+
+/// The page's one call reads the patches as they are.
+fn assert_encoded(p: &[Patch<'_>]) {
+    let (ops, text) = encode(p);
+    assert_eq!(decode(&ops, &text), p.iter().map(wire).collect::<Vec<_>>());
+}
+
 fn check(old: &str, new: &str, depth: usize) -> usize {
     let p = patches(old, new, depth);
+    assert_encoded(&p);
     assert_eq!(
         apply(old, &p).as_deref(),
         Some(new),
@@ -481,7 +535,7 @@ fn random_markup_well_formed_or_not_patches_to_the_new_markup() {
         ("<p title=\"a<b\">", "</p>"),
         ("<span title=\"é>\">", "</span>"),
     ];
-    const LEAVES: [&str; 8] = [
+    const LEAVES: [&str; 9] = [
         "<br>",
         "<rect w=\"1\"/>",
         "t",
@@ -490,6 +544,8 @@ fn random_markup_well_formed_or_not_patches_to_the_new_markup() {
         "&amp;",
         "é",
         "日本",
+        // Beyond the BMP: two UTF-16 units (the page's call slices its text in those).
+        "𝑥ζ",
     ];
     const BROKEN: [&str; 8] = ["<1>", "</", "<", ">", "\"", "'", "</b>", "<b>"];
     let mut x = 0x9e37_79b9_7f4a_7c15u64;
@@ -550,6 +606,7 @@ fn random_markup_well_formed_or_not_patches_to_the_new_markup() {
                 Some(new.as_str()),
                 "{old:?} → {new:?} at depth {depth}: {p:?}"
             );
+            assert_encoded(&p);
             // Between markup built of whole pieces, each patch carries whole nodes, by a count of
             // the tags apart from the crate's scan: a text holds no tag's `<` or `>`, and markup
             // set is one element or a list of nodes, each closed.

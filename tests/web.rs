@@ -109,8 +109,14 @@ async fn moving_a_q_weight_re_solves_the_lqr_and_redraws() {
     let (root, _app) = fresh_app(Scenario::default());
     let before = pixels(&root, "chart-travel");
     let before_updates = status_updates(&root);
-    // Drag the q1 slider to 10^6 (its value is log10 of the weight).
+    // Drag the q1 slider to 10^5.5, then to 10^6 (its value is log10 of the weight).
     let s = slider(&root, "lqr.q.0");
+    s.set_value("5.5");
+    fire(&s, "input");
+    next_frame().await;
+    // Off the paper's case, the table has no paper's values: the next move patches it.
+    let peak_cell = "#metrics td[data-suspension=lqr][data-output=travel][data-metric=peak]";
+    let cell_before = q(&root, peak_cell);
     s.set_value("6");
     fire(&s, "input");
     next_frame().await;
@@ -120,7 +126,14 @@ async fn moving_a_q_weight_re_solves_the_lqr_and_redraws() {
     let core = Analysis::run(&want).unwrap();
     assert_peak_cell(&root, &core, Output::Travel, Suspension::Lqr);
     assert_peak_cell(&root, &core, Output::BodyAccel, Suspension::Lqr);
-    assert!(status_updates(&root) == before_updates + 1);
+    // The table was patched in place (www/patch.js), not parsed again: its cell is the same node,
+    // and shows the new value.
+    assert!(cell_before.is_connected(), "the LQR's cell was replaced");
+    assert_eq!(
+        cell_before.get_attribute("data-value"),
+        q(&root, peak_cell).get_attribute("data-value")
+    );
+    assert!(status_updates(&root) == before_updates + 2);
     assert_ne!(
         before,
         pixels(&root, "chart-travel"),

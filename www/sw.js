@@ -3,7 +3,7 @@
 // relative to this file, so the page works from any sub-path of a static host.
 // Network first (a new build shows as soon as it is reachable), the cache when the network fails.
 const CACHE = 'sprung-v1';
-const CORE = ['./', './index.html', './boot.js', './sprung.js', './sprung_bg.wasm', './style.css', './template.py', './template.m', './lessons/index.json'];
+const CORE = ['./', './index.html', './boot.js', './patch.js', './sprung.js', './sprung_bg.wasm', './style.css', './template.py', './template.m', './lessons/index.json'];
 
 self.addEventListener('install', (event) => {
   event.waitUntil((async () => {

@@ -390,6 +390,35 @@ pub fn worth_patching(patches: &[Patch<'_>], new: &str) -> bool {
     patches.iter().map(cost).sum::<usize>() < parse_cost(new)
 }
 
+/// `patches` for the page's one call that applies them (`sprungPatch` in `www/boot.js`): a list of
+/// numbers and the patches' strings end to end. Per patch: its kind (0 [`Patch::Inner`], 1
+/// [`Patch::Outer`], 2 [`Patch::Attribute`], 3 [`Patch::Text`]), its path's length and indices, a
+/// text's node index, then the length of each of its strings (the markup; or the attribute's name and
+/// value; or the text) in UTF-16 units, as JavaScript slices them. Through the wasm boundary each DOM
+/// call costs about as much again as the call itself, and each string is decoded apart.
+pub fn encode(patches: &[Patch<'_>]) -> (Vec<u32>, String) {
+    let (mut ops, mut text) = (Vec::new(), String::new());
+    for p in patches {
+        let (kind, strings): (u32, [&str; 2]) = match p {
+            Patch::Inner(_, html) => (0, [html, ""]),
+            Patch::Outer(_, html) => (1, [html, ""]),
+            Patch::Attribute(_, name, value) => (2, [name, value]),
+            Patch::Text(_, _, t) => (3, [t, ""]),
+        };
+        ops.push(kind);
+        ops.push(p.path().len() as u32);
+        ops.extend(p.path().iter().map(|&i| i as u32));
+        if let Patch::Text(_, k, _) = p {
+            ops.push(*k as u32);
+        }
+        for s in &strings[..1 + usize::from(kind == 2)] {
+            ops.push(s.encode_utf16().count() as u32);
+            text.push_str(s);
+        }
+    }
+    (ops, text)
+}
+
 /// `patches` applied to markup: what the container holds after them. `None` if a path leads nowhere
 /// (or a text patch to a node that is not a text).
 pub fn apply(old: &str, patches: &[Patch<'_>]) -> Option<String> {

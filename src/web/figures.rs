@@ -6,7 +6,8 @@
 
 use std::cell::RefCell;
 
-use web_sys::{Element, Node};
+use wasm_bindgen::prelude::*;
+use web_sys::Element;
 
 use super::dom::query;
 use crate::core::analysis::Analysis;
@@ -74,35 +75,19 @@ fn set_html(e: &Element, slot: usize, html: &str) {
     });
 }
 
-/// Applies `patches` under `e`; false if a path leads nowhere or a text patch finds no text (the
-/// caller then sets everything).
-fn patch(e: &Element, patches: &[Patch<'_>]) -> bool {
-    patches.iter().all(|p| {
-        let Some(target) = element_at(e, p.path()) else {
-            return false;
-        };
-        match p {
-            Patch::Inner(_, html) => target.set_inner_html(html),
-            Patch::Outer(_, html) => target.set_outer_html(html),
-            Patch::Attribute(_, name, value) => return target.set_attribute(name, value).is_ok(),
-            Patch::Text(_, k, text) => match target.child_nodes().item(*k as u32) {
-                Some(n) if n.node_type() == Node::TEXT_NODE => n.set_node_value(Some(text)),
-                _ => return false,
-            },
-        }
-        true
-    })
+#[wasm_bindgen]
+extern "C" {
+    /// `sprungPatch`, which `www/boot.js` defines: applies the patches that
+    /// [`markup_patch::encode`] wrote under `root`, in one call into the browser; false if a path
+    /// leads nowhere or a text patch finds no text. It throws where it is not defined (the
+    /// wasm-bindgen tests do not load `boot.js`) or if the browser refuses a patch.
+    #[wasm_bindgen(catch, js_name = sprungPatch)]
+    fn apply_patches(root: &Element, ops: &[u32], text: &str) -> Result<bool, JsValue>;
 }
 
-/// The element at `path` (element-child indices) under `e`.
-fn element_at(e: &Element, path: &[usize]) -> Option<Element> {
-    let mut at = e.clone();
-    for &i in path {
-        let mut child = at.first_element_child()?;
-        for _ in 0..i {
-            child = child.next_element_sibling()?;
-        }
-        at = child;
-    }
-    Some(at)
+/// Applies `patches` under `e`; false if they could not all be applied (the caller then sets
+/// everything).
+fn patch(e: &Element, patches: &[Patch<'_>]) -> bool {
+    let (ops, text) = markup_patch::encode(patches);
+    apply_patches(e, &ops, &text).unwrap_or(false)
 }

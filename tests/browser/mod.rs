@@ -11,8 +11,16 @@ pub fn document() -> web_sys::Document {
     web_sys::window().unwrap().document().unwrap()
 }
 
-/// Mounts a fresh app (with the page's stylesheet) in a 1280×800 box.
+#[wasm_bindgen::prelude::wasm_bindgen(module = "/www/patch.js")]
+extern "C" {
+    /// Whether `sprungPatch` is defined: importing `www/patch.js`, as `www/boot.js` does for the
+    /// page, defines it, so that the tests' figures are patched as the page's are.
+    fn installed() -> bool;
+}
+
+/// Mounts a fresh app (with the page's stylesheet and its patch module) in a 1280×800 box.
 pub fn fresh_app(initial: Scenario) -> (Element, App) {
+    assert!(installed(), "www/patch.js defines sprungPatch");
     let doc = document();
     if doc.get_element_by_id("sprung-test-style").is_none() {
         let style = doc.create_element("style").unwrap();

@@ -184,7 +184,9 @@ for (const [w, h] of [[1280, 800], [1024, 768]]) {
   await set(A.page, 'road.kind', 'step', 'select');
   await set(A.page, 'pid.travel.enabled', false, 'check');
   await settle(A.page, n0);
-  await A.page.waitForFunction(() => location.hash.includes('vehicle.sprung_mass=312') && location.hash.includes('road.kind=step'), null, { timeout: 10000 });
+  // All five in the link: the page may take them in more than one update (the sets are separate
+  // round trips), each a history entry.
+  await A.page.waitForFunction(() => ['vehicle.sprung_mass=312', 'lqr.q.0=', 'pid.body.kp=', 'road.kind=step', 'pid.travel.enabled=false'].every((k) => location.hash.includes(k)), null, { timeout: 10000 });
   const href1 = await A.page.evaluate(() => location.href);
   const table1 = await table(A.page);
   const controls1 = await controls(A.page);
