@@ -1151,3 +1151,25 @@ async fn the_realistic_hardware_preset_changes_the_figures_and_the_link_carries_
     frames(2).await;
     assert_eq!(app.scenario().actuator.max_force, None);
 }
+
+/// The page's reading of a number (`numeric::decimal::parse`, through serde_json in the wasm) gives
+/// `str::parse`'s bits, which `tests/decimal.rs` compares natively on random inputs.
+#[wasm_bindgen_test]
+fn the_wasm_reads_numbers_as_str_parse_does() {
+    use sprung::numeric::decimal::parse;
+    let bits = |s: &str| parse(s).map(f64::to_bits);
+    assert_eq!(bits("0.1"), Some(0x3FB9_9999_9999_999A));
+    assert_eq!(bits("-0"), Some(0x8000_0000_0000_0000));
+    assert_eq!(bits("2.4703282292062328e-324"), Some(1));
+    assert_eq!(bits("2.4703282292062327e-324"), Some(0));
+    assert_eq!(bits("1.7976931348623158e308"), Some(0x7FEF_FFFF_FFFF_FFFF));
+    assert_eq!(bits("1e309"), Some(f64::INFINITY.to_bits()));
+    assert_eq!(bits("-Infinity"), Some(f64::NEG_INFINITY.to_bits()));
+    assert_eq!(bits("+5."), Some(5f64.to_bits()));
+    assert_eq!(bits(".5e1"), Some(5f64.to_bits()));
+    assert_eq!(bits("007.25"), Some(7.25f64.to_bits()));
+    assert!(parse("NaN").is_some_and(f64::is_nan));
+    for bad in ["", "1 ", " 1", "1e", ".", "0x10", "1_0", "--1", "infin"] {
+        assert_eq!(parse(bad), None, "{bad:?}");
+    }
+}

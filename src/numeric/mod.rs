@@ -2,6 +2,7 @@
 //! module, as nalgebra's `linalg/` has one decomposition a module.
 
 pub mod dare;
+pub mod decimal;
 pub mod discretise;
 pub mod eigen;
 pub mod expm;

@@ -61,7 +61,7 @@ pub fn six_digits(v: f64) -> String {
 /// form ([`round_trip`]), so that a link or an imported file is reproduced bit for bit.
 pub fn exact_text(v: f64) -> String {
     let short = six_digits(v);
-    if short.parse::<f64>() == Ok(v) {
+    if crate::numeric::decimal::parse(&short) == Some(v) {
         short
     } else {
         round_trip(v)

@@ -200,10 +200,10 @@ fn raw_value(path: &str, text: &str) -> Raw {
             .map(Raw::Bool)
             .unwrap_or_else(|| Raw::Text(text.to_string())),
         Some(controls::Kind::Select(_)) => Raw::Text(text.to_string()),
-        _ => match text.parse::<f64>() {
-            Ok(x) => Raw::Number(x),
-            Err(_) if text == "true" || text == "false" => Raw::Bool(text == "true"),
-            Err(_) => Raw::Text(text.to_string()),
+        _ => match crate::numeric::decimal::parse(text) {
+            Some(x) => Raw::Number(x),
+            None if text == "true" || text == "false" => Raw::Bool(text == "true"),
+            None => Raw::Text(text.to_string()),
         },
     }
 }

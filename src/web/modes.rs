@@ -9,6 +9,7 @@ use wasm_bindgen::JsCast;
 use web_sys::{Element, Event, HtmlElement, HtmlInputElement, KeyboardEvent};
 
 use super::dom::{self, query, query_all};
+use crate::numeric::decimal;
 use crate::present::controls::coarse_step;
 use crate::present::element_ids::ElementId;
 
@@ -124,14 +125,14 @@ pub(super) fn on_keydown(root: &Element, ev: &Event) -> bool {
             "ArrowLeft" | "ArrowDown" => -1.0,
             _ => return false,
         };
-        let num = |a: &str| input.get_attribute(a).and_then(|v| v.parse::<f64>().ok());
+        let num = |a: &str| input.get_attribute(a).and_then(|v| decimal::parse(&v));
         let (Some(min), Some(max)) = (num("min"), num("max")) else {
             return false;
         };
         let step = num("step")
             .filter(|s| *s > 0.0)
             .unwrap_or((max - min) / 100.0);
-        let value = input.value().parse::<f64>().unwrap_or(min);
+        let value = decimal::parse(&input.value()).unwrap_or(min);
         let v = coarse_step(value, min, max, step, sign);
         ev.prevent_default();
         input.set_value(&v.to_string());

@@ -43,7 +43,7 @@ fn record_tick(root: &Element, ms: f64, reset: bool) {
             0.0
         } else {
             p.get_attribute("data-tick-max-ms")
-                .and_then(|v| v.parse::<f64>().ok())
+                .and_then(|v| crate::numeric::decimal::parse(&v))
                 .unwrap_or(0.0)
         };
         let _ = p.set_attribute("data-tick-ms", &format!("{ms:.2}"));

@@ -189,7 +189,7 @@ pub fn on_input(views: &mut Views, target: &Element) -> bool {
         }
         Some(ElementId::Speed) => {
             if let Some(sel) = dom::as_select(target) {
-                views.speed = sel.value().parse().unwrap_or(DEFAULT_SPEED);
+                views.speed = crate::numeric::decimal::parse(&sel.value()).unwrap_or(DEFAULT_SPEED);
             }
             views.last_ms = None;
             true

@@ -30,7 +30,7 @@ impl Report {
 
 /// `x` to at most 6 significant digits, trailing zeros dropped.
 pub(super) fn short(x: f64) -> String {
-    let v: f64 = sig(x, 6).parse().unwrap_or(x);
+    let v = crate::numeric::decimal::parse(&sig(x, 6)).unwrap_or(x);
     format!("{v}")
 }
 
