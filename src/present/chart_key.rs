@@ -78,19 +78,44 @@ impl Fingerprint {
     }
 }
 
-/// The key of the time chart of output `o` ([`crate::present::charts::draw_time`] without a cursor):
-/// the time axis, the road, and per suspension its trace of `o`, its stability and its hardware
-/// mode's shaded spans.
-pub fn time_chart(a: &Analysis, o: Output) -> Fingerprint {
-    let mut f = Fingerprint::default();
-    f.word(o.index() as u64).numbers(&a.t).numbers(&a.road);
+/// The fingerprints of the layers of the time chart of output `o` over its frame (which holds the
+/// axes, and so the clip and the road's scale; see [`crate::present::charts::draw_time`]): the road
+/// with the time axis and every suspension's shaded spans, then each suspension's trace of `o`, as
+/// far as the time axis goes.
+#[inline(never)]
+pub fn time_layers(a: &Analysis, o: Output) -> [u64; 4] {
+    let n = a.t.len();
+    let mut road = Fingerprint::default();
+    road.numbers(&a.t).numbers(&a.road[..a.road.len().min(n)]);
     for s in &a.suspensions {
-        f.word(s.which.index() as u64)
-            .word(s.pole_zero.stability as u64)
-            .numbers(s.trace.get(o));
-        f.shaded_spans(s);
+        road.shaded_spans(s);
     }
+    let mut keys = [road.finish(); 4];
+    for (k, s) in keys[1..].iter_mut().zip(&a.suspensions) {
+        let y = s.trace.get(o);
+        *k = Fingerprint::default()
+            .word(s.which.index() as u64)
+            .numbers(&y[..y.len().min(n)])
+            .finish();
+    }
+    keys
+}
+
+/// The key of the time chart of output `o` ([`crate::present::charts::draw_time`] without a cursor)
+/// whose layers have the keys `layers` ([`time_layers`]): those, and each suspension's stability.
+pub fn time_chart_of(a: &Analysis, o: Output, layers: &[u64; 4]) -> Fingerprint {
+    let mut f = Fingerprint::default();
+    f.word(o.index() as u64);
+    for (s, k) in a.suspensions.iter().zip(&layers[1..]) {
+        f.word(s.pole_zero.stability as u64).word(*k);
+    }
+    f.word(layers[0]);
     f
+}
+
+/// The key of the time chart of output `o` ([`time_chart_of`] its [`time_layers`]).
+pub fn time_chart(a: &Analysis, o: Output) -> Fingerprint {
+    time_chart_of(a, o, &time_layers(a, o))
 }
 
 /// The key of the pole-zero map of output `o` in `view`

@@ -331,7 +331,8 @@ pub fn draw_visible_until(
             CanvasId::Travel | CanvasId::Accel | CanvasId::Disp => {
                 let i = *slot as usize;
                 let o = slot.output().unwrap_or(Output::Travel);
-                if views.shows(root, *slot, Some(chart_key::time_chart(a, o))) {
+                let layers = chart_key::time_layers(a, o);
+                if views.shows(root, *slot, Some(chart_key::time_chart_of(a, o, &layers))) {
                     continue;
                 }
                 // The page's one legend (in the header) stands for all time charts.
@@ -340,7 +341,7 @@ pub fn draw_visible_until(
                         legend: false,
                         ..*st
                     };
-                    charts::draw_time(area, a, o, &st, None)
+                    charts::draw_time_keyed(area, a, o, &st, None, &layers)
                 });
                 views.anim_dirty = true;
             }

@@ -51,7 +51,7 @@ pub use poles::{draw_pole_zero, draw_pole_zero_with, LocusOverlay, PzView, SYMLO
 pub use quarter_car::{draw_quarter_car, CarFrame};
 pub use style::{colour, Style, COLOURS, COLOUR_HEX, RHP_ALPHA, RHP_COLOUR, ROAD_COLOUR, ROAD_HEX};
 pub use svg::to_svg;
-pub use time::draw_time;
+pub use time::{draw_time, draw_time_keyed};
 pub use tradeoff::{
     colour_map, draw_tradeoff, value_range, Band, MarkShape, MarkedPoint, ScatterPoint,
     TradeoffChart,

@@ -14,7 +14,7 @@ use super::style::{colour, Style, ROAD_COLOUR};
 use crate::core::analysis::Analysis;
 use crate::core::poles::Stability;
 use crate::core::{Output, Suspension};
-use crate::present::chart_key::Fingerprint;
+use crate::present::chart_key;
 
 /// One suspension's trace in a time chart.
 struct TimeLine<'a> {
@@ -80,13 +80,26 @@ fn time_range(lines: &[TimeLine<'_>], road: Option<(f64, f64)>) -> (Option<(f64,
 /// non-finite samples); otherwise it is drawn clipped at the frame and its legend entry says "diverges,
 /// off scale". If every suspension diverges, the range is the hull of all finite samples (limited to
 /// ±1e150). (The paper's PID is slightly unstable, a pole pair at +0.007 ± 48j, but stays in range.)
-#[inline(never)]
 pub fn draw_time<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     a: &Analysis,
     o: Output,
     style: &Style,
     cursor: Option<f64>,
+) -> Result<ChartLayout, ChartError> {
+    draw_time_keyed(area, a, o, style, cursor, &chart_key::time_layers(a, o))
+}
+
+/// [`draw_time`], given its layers' keys ([`chart_key::time_layers`], which the page finds for the
+/// chart's own key).
+#[inline(never)]
+pub fn draw_time_keyed<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    a: &Analysis,
+    o: Output,
+    style: &Style,
+    cursor: Option<f64>,
+    layers: &[u64; 4],
 ) -> Result<ChartLayout, ChartError> {
     if clear(area, style)? {
         return Ok(ChartLayout::default());
@@ -128,12 +141,9 @@ pub fn draw_time<DB: DrawingBackend>(
 
     // The layers a front-end may keep (see `frames`): the road with the hardware mode's shading, then
     // each line. Not with the legend, which is placed clear of every point drawn.
-    let layers = || {
-        if style.legend {
-            Vec::new()
-        } else {
-            layer_keys(a, road, &lines)
-        }
+    let layers = || match style.legend {
+        true => Vec::new(),
+        false => layers.to_vec(),
     };
     let Some((plot, layout, kept)) = frame_kept(
         area,
@@ -244,24 +254,4 @@ pub fn draw_time<DB: DrawingBackend>(
         legend(&plot, &entries, style, &drawn)?;
     }
     Ok(layout)
-}
-
-/// The fingerprints of a time chart's layers over its frame (which holds the axes, and so the clip
-/// and the road's scale): the road and every suspension's shaded spans, then each line's samples.
-fn layer_keys(a: &Analysis, road: &[f64], lines: &[TimeLine<'_>]) -> Vec<u64> {
-    let mut road_key = Fingerprint::default();
-    road_key.numbers(&a.t).numbers(road);
-    for s in &a.suspensions {
-        road_key.shaded_spans(s);
-    }
-    let mut keys = vec![road_key.finish()];
-    for l in lines {
-        keys.push(
-            Fingerprint::default()
-                .word(l.which.index() as u64)
-                .numbers(l.y)
-                .finish(),
-        );
-    }
-    keys
 }
