@@ -28,6 +28,7 @@ step "cargo clippy (wasm32)"
 cargo clippy --lib --target wasm32-unknown-unknown -- -D warnings
 cargo clippy --target wasm32-unknown-unknown --test web -- -D warnings
 cargo clippy --target wasm32-unknown-unknown --test web_share -- -D warnings
+cargo clippy --target wasm32-unknown-unknown --test web_dom -- -D warnings
 
 step "native tests"
 tests cargo test
@@ -40,6 +41,7 @@ export CHROMEDRIVER=${CHROMEDRIVER:-/usr/bin/chromedriver}
 export WASM_BINDGEN_TEST_TIMEOUT=${WASM_BINDGEN_TEST_TIMEOUT:-120}
 tests cargo test --target wasm32-unknown-unknown --test web
 tests cargo test --target wasm32-unknown-unknown --test web_share
+tests cargo test --target wasm32-unknown-unknown --test web_dom
 
 step "native CLI for the page check (export -> sprung metrics)"
 cargo build --release --bin sprung

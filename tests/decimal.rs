@@ -38,6 +38,32 @@ fn hand_picked_cases_read_as_str_parse_reads_them() {
     for s in cases {
         same(s);
     }
+    // Past 768 digits: a halfway case whose remaining digits are zeros, in the integer or the
+    // fraction (serde_json would take an integer's trailing zeros for digits that are not); and
+    // exponents that core stops reading at 0x10000.
+    let zeros = |n: usize| "0".repeat(n);
+    let long = [
+        format!("9007199254740993{}e-753", zeros(753)),
+        format!("9007199254740993{}.000e-753", zeros(753)),
+        format!("9007199254740993{}1e-754", zeros(753)),
+        format!("9007199254740993.{}", zeros(1000)),
+        format!("0.{}9007199254740993{}e1017", zeros(1000), zeros(800)),
+        format!("1{}e-1500", zeros(1500)),
+        format!("1{}e-1501", zeros(1500)),
+        format!("0.{}1e700001", zeros(700_000)),
+        format!("0.{}1e70001", zeros(70_000)),
+        format!("1{}e-70000", zeros(70_000)),
+        "1e65535".to_string(),
+        "1e65536".to_string(),
+        "1e-65536".to_string(),
+        "1e655360".to_string(),
+        format!("{}1e-70000", zeros(70_000)),
+        format!("1e{}1", zeros(30)),
+        format!("1e-{}1", zeros(30)),
+    ];
+    for s in &long {
+        same(s);
+    }
 }
 
 #[test]

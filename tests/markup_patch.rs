@@ -38,7 +38,7 @@ fn wire(p: &Patch<'_>) -> Wire {
     }
 }
 
-/// What `sprungPatch` in `www/boot.js` reads of `encode`'s numbers and text, step by step as it does:
+/// What `sprungPatch` in `www/patch.js` reads of `encode`'s numbers and text, step by step as it does:
 /// the strings sliced in UTF-16 units, as JavaScript's `slice`.
 fn decode(ops: &[u32], text: &str) -> Vec<Wire> {
     let units: Vec<u16> = text.encode_utf16().collect();

@@ -117,6 +117,7 @@ async fn moving_a_q_weight_re_solves_the_lqr_and_redraws() {
     // Off the paper's case, the table has no paper's values: the next move patches it.
     let peak_cell = "#metrics td[data-suspension=lqr][data-output=travel][data-metric=peak]";
     let cell_before = q(&root, peak_cell);
+    let value_before = cell_before.get_attribute("data-value");
     s.set_value("6");
     fire(&s, "input");
     next_frame().await;
@@ -128,11 +129,11 @@ async fn moving_a_q_weight_re_solves_the_lqr_and_redraws() {
     assert_peak_cell(&root, &core, Output::BodyAccel, Suspension::Lqr);
     // The table was patched in place (www/patch.js), not parsed again: its cell is the same node,
     // and shows the new value.
-    assert!(cell_before.is_connected(), "the LQR's cell was replaced");
-    assert_eq!(
-        cell_before.get_attribute("data-value"),
-        q(&root, peak_cell).get_attribute("data-value")
+    assert!(
+        cell_before.is_same_node(Some(&q(&root, peak_cell))),
+        "the LQR's cell was replaced"
     );
+    assert_ne!(cell_before.get_attribute("data-value"), value_before);
     assert!(status_updates(&root) == before_updates + 2);
     assert_ne!(
         before,
@@ -1150,26 +1151,4 @@ async fn the_realistic_hardware_preset_changes_the_figures_and_the_link_carries_
     type_into(&root, "actuator.max_force", "0");
     frames(2).await;
     assert_eq!(app.scenario().actuator.max_force, None);
-}
-
-/// The page's reading of a number (`numeric::decimal::parse`, through serde_json in the wasm) gives
-/// `str::parse`'s bits, which `tests/decimal.rs` compares natively on random inputs.
-#[wasm_bindgen_test]
-fn the_wasm_reads_numbers_as_str_parse_does() {
-    use sprung::numeric::decimal::parse;
-    let bits = |s: &str| parse(s).map(f64::to_bits);
-    assert_eq!(bits("0.1"), Some(0x3FB9_9999_9999_999A));
-    assert_eq!(bits("-0"), Some(0x8000_0000_0000_0000));
-    assert_eq!(bits("2.4703282292062328e-324"), Some(1));
-    assert_eq!(bits("2.4703282292062327e-324"), Some(0));
-    assert_eq!(bits("1.7976931348623158e308"), Some(0x7FEF_FFFF_FFFF_FFFF));
-    assert_eq!(bits("1e309"), Some(f64::INFINITY.to_bits()));
-    assert_eq!(bits("-Infinity"), Some(f64::NEG_INFINITY.to_bits()));
-    assert_eq!(bits("+5."), Some(5f64.to_bits()));
-    assert_eq!(bits(".5e1"), Some(5f64.to_bits()));
-    assert_eq!(bits("007.25"), Some(7.25f64.to_bits()));
-    assert!(parse("NaN").is_some_and(f64::is_nan));
-    for bad in ["", "1 ", " 1", "1e", ".", "0x10", "1_0", "--1", "infin"] {
-        assert_eq!(parse(bad), None, "{bad:?}");
-    }
 }

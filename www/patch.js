@@ -1,7 +1,7 @@
 // Sprung's one DOM helper in JavaScript: the figures panels' patches, applied in one call from the
 // wasm (src/web/figures.rs), so that each DOM call does not also cross the wasm boundary and decode
 // its strings apart. www/boot.js imports this module; the wasm-bindgen tests import it too
-// (tests/web.rs), so that they run the page's own patches.
+// (tests/browser/mod.rs), so that they run the page's own patches.
 //
 // `ops` and `text` are as src/present/markup_patch.rs `encode` writes them. Per patch: its kind (0
 // inner markup, 1 outer markup, 2 attribute, 3 text), its path's length and element indices under

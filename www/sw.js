@@ -1,4 +1,4 @@
-// Sprung's service worker: keeps the page, its wasm and script, its stylesheet and the lessons in a
+// Sprung's service worker: keeps the page, its wasm and scripts, its stylesheet and the lessons in a
 // cache, so that a reload with the network off still works (classroom Wi-Fi fails). Every URL is
 // relative to this file, so the page works from any sub-path of a static host.
 // Network first (a new build shows as soon as it is reachable), the cache when the network fails.

@@ -1,9 +1,10 @@
 //! A number read from text exactly as `str::parse::<f64>` reads it: the same inputs accepted, the same
 //! bits. In the page's wasm it goes through serde_json's float parser, which the wasm carries anyway
-//! (the configs are JSON), instead of a second, core's own: about 2 KB gzipped less (BENCHMARKS.md,
-//! "Sixteenth pass"). Both round correctly, so a number in range gives the same bits either way; the
-//! syntax, the infinities, NaN and the numbers out of range are handled here. Natively it is
-//! `str::parse`, as before.
+//! (the configs are JSON), instead of a second, core's own with its tables: about 13 KB gzipped less
+//! (BENCHMARKS.md, "Sixteenth pass"). Both round correctly given the same digits and power of ten;
+//! here the syntax, the infinities, NaN, zero, the exponent's digits as core reads them (it stops
+//! at 0x10000) and the mantissa's trailing zeros are handled before serde_json sees the number.
+//! Natively it is `str::parse`, as before.
 
 /// `s.parse::<f64>().ok()`.
 #[inline]
@@ -63,18 +64,29 @@ pub fn through_json(s: &str) -> Option<f64> {
         // Zero at any exponent (JSON's reading of a long exponent may refuse it).
         return Some(signed(0.0));
     }
-    let mut json = String::with_capacity(s.len() + 2);
-    let int = int.trim_start_matches('0');
-    json.push_str(if int.is_empty() { "0" } else { int });
-    if !frac.is_empty() {
-        json.push('.');
-        json.push_str(frac);
+    // The exponent as core reads it: its digits until the value reaches 0x10000, the rest dropped.
+    let mut e: i64 = 0;
+    let (negative_e, e_digits) = match exponent.map(|e| (e.strip_prefix('-'), e)) {
+        Some((Some(d), _)) => (true, d),
+        Some((None, e)) => (false, e.strip_prefix('+').unwrap_or(e)),
+        None => (false, ""),
+    };
+    for d in e_digits.bytes() {
+        if e < 0x10000 {
+            e = 10 * e + i64::from(d - b'0');
+        }
     }
-    if let Some(e) = exponent {
-        json.push('e');
-        json.push_str(e);
-    }
-    // The digits are valid JSON now: an error can only be a number out of range.
+    // The digits as one integer without leading or trailing zeros, and its power of ten: serde_json
+    // trims a fraction's trailing zeros but not an integer's, and past 768 digits it would take
+    // them for digits that are not zero.
+    let mut digits_all = String::with_capacity(int.len() + frac.len());
+    digits_all.push_str(int);
+    digits_all.push_str(frac);
+    let significant = digits_all.trim_start_matches('0').trim_end_matches('0');
+    let trailing = digits_all.len() - digits_all.trim_end_matches('0').len();
+    let power = if negative_e { -e } else { e } - frac.len() as i64 + trailing as i64;
+    let json = format!("{significant}e{power}");
+    // The digits are valid JSON: an error can only be a number out of range.
     Some(signed(
         serde_json::from_str::<f64>(&json).unwrap_or(f64::INFINITY),
     ))

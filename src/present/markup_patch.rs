@@ -390,7 +390,7 @@ pub fn worth_patching(patches: &[Patch<'_>], new: &str) -> bool {
     patches.iter().map(cost).sum::<usize>() < parse_cost(new)
 }
 
-/// `patches` for the page's one call that applies them (`sprungPatch` in `www/boot.js`): a list of
+/// `patches` for the page's one call that applies them (`sprungPatch` in `www/patch.js`): a list of
 /// numbers and the patches' strings end to end. Per patch: its kind (0 [`Patch::Inner`], 1
 /// [`Patch::Outer`], 2 [`Patch::Attribute`], 3 [`Patch::Text`]), its path's length and indices, a
 /// text's node index, then the length of each of its strings (the markup; or the attribute's name and

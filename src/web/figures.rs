@@ -77,10 +77,11 @@ fn set_html(e: &Element, slot: usize, html: &str) {
 
 #[wasm_bindgen]
 extern "C" {
-    /// `sprungPatch`, which `www/boot.js` defines: applies the patches that
+    /// `sprungPatch`, which `www/patch.js` defines (the page's `www/boot.js` imports it, and so do
+    /// the wasm-bindgen tests, in `tests/browser/mod.rs`): applies the patches that
     /// [`markup_patch::encode`] wrote under `root`, in one call into the browser; false if a path
-    /// leads nowhere or a text patch finds no text. It throws where it is not defined (the
-    /// wasm-bindgen tests do not load `boot.js`) or if the browser refuses a patch.
+    /// leads nowhere or a text patch finds no text. It throws if the browser refuses a patch (or if
+    /// the module was not loaded); the caller then sets the whole panel.
     #[wasm_bindgen(catch, js_name = sprungPatch)]
     fn apply_patches(root: &Element, ops: &[u32], text: &str) -> Result<bool, JsValue>;
 }

@@ -341,7 +341,7 @@ pub fn draw_visible_until(
                         legend: false,
                         ..*st
                     };
-                    charts::draw_time_keyed(area, a, o, &st, None, &layers)
+                    charts::draw_time_keyed(area, a, o, &st, None, Some(&layers))
                 });
                 views.anim_dirty = true;
             }

@@ -1,5 +1,5 @@
-//! Helpers shared by the browser tests (`tests/web.rs`, `tests/web_share.rs`): mounting a fresh app in
-//! the test page and driving its controls as a user does.
+//! Helpers shared by the browser tests (`tests/web.rs`, `tests/web_share.rs`, `tests/web_dom.rs`):
+//! mounting a fresh app in the test page and driving its controls as a user does.
 #![allow(dead_code)] // each test file uses its own subset
 
 use sprung::web::{mount, App};

@@ -87,11 +87,11 @@ pub fn draw_time<DB: DrawingBackend>(
     style: &Style,
     cursor: Option<f64>,
 ) -> Result<ChartLayout, ChartError> {
-    draw_time_keyed(area, a, o, style, cursor, &chart_key::time_layers(a, o))
+    draw_time_keyed(area, a, o, style, cursor, None)
 }
 
-/// [`draw_time`], given its layers' keys ([`chart_key::time_layers`], which the page finds for the
-/// chart's own key).
+/// [`draw_time`], given its layers' keys if they are known ([`chart_key::time_layers`], which the
+/// page finds for the chart's own key); else they are found only if a front-end's store asks.
 #[inline(never)]
 pub fn draw_time_keyed<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -99,7 +99,7 @@ pub fn draw_time_keyed<DB: DrawingBackend>(
     o: Output,
     style: &Style,
     cursor: Option<f64>,
-    layers: &[u64; 4],
+    layers: Option<&[u64; 4]>,
 ) -> Result<ChartLayout, ChartError> {
     if clear(area, style)? {
         return Ok(ChartLayout::default());
@@ -141,9 +141,10 @@ pub fn draw_time_keyed<DB: DrawingBackend>(
 
     // The layers a front-end may keep (see `frames`): the road with the hardware mode's shading, then
     // each line. Not with the legend, which is placed clear of every point drawn.
-    let layers = || match style.legend {
-        true => Vec::new(),
-        false => layers.to_vec(),
+    let layers = || match (style.legend, layers) {
+        (true, _) => Vec::new(),
+        (false, Some(keys)) => keys.to_vec(),
+        (false, None) => chart_key::time_layers(a, o).to_vec(),
     };
     let Some((plot, layout, kept)) = frame_kept(
         area,
