@@ -29,11 +29,7 @@ pub fn parse(s: &str) -> Option<f64> {
 /// is 0 in both).
 #[doc(hidden)]
 pub fn through_json(s: &str) -> Option<f64> {
-    let (negative, body) = match s.as_bytes().first() {
-        Some(b'-') => (true, &s[1..]),
-        Some(b'+') => (false, &s[1..]),
-        _ => (false, s),
-    };
+    let (negative, body) = split_sign(s);
     let signed = |v: f64| if negative { -v } else { v };
     if ["inf", "infinity"]
         .iter()
@@ -52,11 +48,9 @@ pub fn through_json(s: &str) -> Option<f64> {
         Some(at) => (&mantissa[..at], &mantissa[at + 1..]),
         None => (mantissa, ""),
     };
+    let (negative_e, e_digits) = exponent.map_or((false, ""), split_sign);
     let digits = |t: &str| t.bytes().all(|b| b.is_ascii_digit());
-    let exponent_ok = exponent.is_none_or(|e| {
-        let e = e.strip_prefix(['+', '-']).unwrap_or(e);
-        !e.is_empty() && digits(e)
-    });
+    let exponent_ok = exponent.is_none() || !e_digits.is_empty() && digits(e_digits);
     if int.len() + frac.len() == 0 || !digits(int) || !digits(frac) || !exponent_ok {
         return None;
     }
@@ -66,11 +60,6 @@ pub fn through_json(s: &str) -> Option<f64> {
     }
     // The exponent as core reads it: its digits until the value reaches 0x10000, the rest dropped.
     let mut e: i64 = 0;
-    let (negative_e, e_digits) = match exponent.map(|e| (e.strip_prefix('-'), e)) {
-        Some((Some(d), _)) => (true, d),
-        Some((None, e)) => (false, e.strip_prefix('+').unwrap_or(e)),
-        None => (false, ""),
-    };
     for d in e_digits.bytes() {
         if e < 0x10000 {
             e = 10 * e + i64::from(d - b'0');
@@ -82,12 +71,23 @@ pub fn through_json(s: &str) -> Option<f64> {
     let mut digits_all = String::with_capacity(int.len() + frac.len());
     digits_all.push_str(int);
     digits_all.push_str(frac);
-    let significant = digits_all.trim_start_matches('0').trim_end_matches('0');
-    let trailing = digits_all.len() - digits_all.trim_end_matches('0').len();
+    let without_trailing = digits_all.trim_end_matches('0');
+    let trailing = digits_all.len() - without_trailing.len();
+    let significant = without_trailing.trim_start_matches('0');
     let power = if negative_e { -e } else { e } - frac.len() as i64 + trailing as i64;
     let json = format!("{significant}e{power}");
     // The digits are valid JSON: an error can only be a number out of range.
     Some(signed(
         serde_json::from_str::<f64>(&json).unwrap_or(f64::INFINITY),
     ))
+}
+
+/// Whether `s` starts with `-`, and `s` without its sign (`+` or `-`), as core reads the sign of a
+/// number and of its exponent.
+fn split_sign(s: &str) -> (bool, &str) {
+    match s.as_bytes().first() {
+        Some(b'-') => (true, &s[1..]),
+        Some(b'+') => (false, &s[1..]),
+        _ => (false, s),
+    }
 }
